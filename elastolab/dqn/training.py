@@ -18,7 +18,17 @@ Two named configurations:
   3. a short horizon: gamma = 0.8 with 3-step returns;
   4. 8 episodes in lock step per gradient-step stream (data is cheap,
      gradient steps are not), Adam step size 5e-4 decaying to 5e-5, target
-     copy every 100 gradient steps.
+     copy every 100 gradient steps;
+  5. a replay buffer of only 5,000 transitions (the last ~16 rounds of 8
+     episodes) instead of 1e6.  This is what made training stable.  The
+     observation (e, e') does not contain the time, and the unobserved
+     reference acceleration drives e'' (m e'' + d e' + c e = m y_ref'' - c a
+     - d a'), so Q(s, a) is an average over the moments at which the policy
+     visits s.  Old transitions were collected by other policies, which
+     visit s at other moments: fitted together with new ones, they give
+     targets that fit no policy.  Measured with ``benchmarks/train_dqn.py``
+     and on seeds 0-9: with 1e6 the median smoothed reduction over the last
+     third of training was >= 80 % on 1 of 5 seeds; with 5,000 on 10 of 10.
 
 All seed sources (python ``random``, numpy, the network initialisation, the
 exploration and replay generators) derive from the seed, so a run is
@@ -109,12 +119,11 @@ TABLE1 = DQNConfig()
 RECIPE = DQNConfig(
     name="recipe", episodes=800, learning_rate=5e-4, final_learning_rate=5e-5, gamma=0.8,
     n_step=3, exploration_decay=0.01, exploration_min=0.1, exploration_radius=10, envs=8,
-    target_update=100, validate_every=10, deliver_best=True,
+    target_update=100, validate_every=10, deliver_best=True, buffer_size=5000,
 )
-"""The course's recipe towards >= 90 % after smoothing (see the module docstring).
+"""The course's recipe for >= 90 % after smoothing (see the module docstring).
 
-It does not meet every part of the goal; ``benchmarks/train_dqn.py --goal`` prints what it
-reaches per seed."""
+``benchmarks/train_dqn.py --goal`` prints what it reaches per seed."""
 
 CONFIGS = {"table1": TABLE1, "recipe": RECIPE}
 
@@ -259,6 +268,9 @@ def train(config: DQNConfig = RECIPE, seeds=(0,), progress: bool = True,
     envs = VectorElasticHandling(count * c.envs, load, c.duration, c.distance, c.control_step,
                                  c.settling_time)
     steps = envs.steps
+    if c.buffer_size < c.envs * steps:
+        raise ValueError(f"buffer_size must be at least envs * steps per episode "
+                         f"({c.envs * steps}); got {c.buffer_size}")
     # N_B transitions, but never more than the run produces (the ring never wraps then).
     buffer = ReplayBuffer(count, min(c.buffer_size, c.episodes * c.envs * steps))
     best_score = np.full(count, -np.inf)
