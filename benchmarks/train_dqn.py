@@ -1,7 +1,7 @@
 """Benchmark: elastolab's Double DQN against Stable-Baselines3's DQN, and the course's goal.
 
-Run: ``.venv/bin/python benchmarks/train_dqn.py [--goal] [--table1] [--sb3] [--seeds N]``
-(no flag: all three).
+Run: ``.venv/bin/python benchmarks/train_dqn.py [--goal] [--table1] [--sb3] [--ablation]
+[--seeds N]`` (no flag: the first three).
 
 * ``--goal``: the RECIPE configuration on seeds 0..4, each seed trained alone,
   timed alone; prints the delivered agent's smoothed reduction (re-evaluated),
@@ -16,6 +16,10 @@ Run: ``.venv/bin/python benchmarks/train_dqn.py [--goal] [--table1] [--sb3] [--s
   the Double DQN target of eq. (6).  Its greedy policy is validated every 10
   episodes exactly as elastolab's (smoothed reduction); prints the same
   figures and the wall-time ratio SB3 / elastolab for the same steps.
+* ``--ablation``: the RECIPE with Table 1's replay buffer (1e6 transitions)
+  against its own (5,000), seeds trained together as one batched network;
+  prints the median of the last third per seed and writes
+  ``elastolab/data/dqn/buffer_ablation.json`` (chapter 3 plots it).
 
 Wall times depend on what else runs: the load average is printed; the
 targets are for 2 cores.
@@ -24,11 +28,13 @@ targets are for 2 cores.
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import time
 
 import numpy as np
 
+from elastolab.dqn.ablation import ABLATION_FILE, last_third_median, run_buffer_ablation
 from elastolab.dqn.training import RECIPE, TABLE1, evaluate, score_corrections, train
 from elastolab.trajectory import rest_to_rest
 
@@ -40,10 +46,9 @@ def summarise(log, wall_time, delivered_reduction):
     reductions = np.array([entry["smoothed_reduction"] for entry in log])
     times = np.array([entry["wall_time"] for entry in log])
     hit = np.flatnonzero(reductions >= GOAL_REDUCTION)
-    last_third = reductions[2 * len(reductions) // 3:]
     return {"wall_time": wall_time, "time_to_90": times[hit[0]] if hit.size else None,
             "final": reductions[-1], "best": reductions.max(), "delivered": delivered_reduction,
-            "median_last_third": float(np.median(last_third))}
+            "median_last_third": float(last_third_median(reductions))}
 
 
 def print_row(label, figures):
@@ -138,9 +143,10 @@ def main():
     parser.add_argument("--goal", action="store_true")
     parser.add_argument("--table1", action="store_true")
     parser.add_argument("--sb3", action="store_true")
+    parser.add_argument("--ablation", action="store_true")
     parser.add_argument("--seeds", type=int, default=None, help="number of seeds")
     args = parser.parse_args()
-    every = not (args.goal or args.table1 or args.sb3)
+    every = not (args.goal or args.table1 or args.sb3 or args.ablation)
     print(f"cores: {os.cpu_count()}, load average before: {os.getloadavg()[0]:.2f}")
     if args.goal or every:
         print(f"\nRECIPE configuration ({RECIPE.episodes} episodes x {RECIPE.envs} environments, "
@@ -158,6 +164,15 @@ def main():
         ratio = np.mean([r["wall_time"] for r in sb3_rows]) / np.mean(
             [r["wall_time"] for r in table1_rows])
         print(f"\nwall time SB3 / elastolab for the same {TABLE1.episodes * 40} steps: {ratio:.1f}x")
+    if args.ablation:
+        ablation = run_buffer_ablation(range(args.seeds or 5))
+        print("\nreplay buffer ablation, RECIPE otherwise (median smoothed reduction, last third)")
+        for size, curve in ablation["curves"].items():
+            medians = last_third_median(curve["smoothed_reduction"])
+            print(f"buffer {int(size):>9,}: " + "  ".join(f"{100 * m:5.1f} %" for m in medians)
+                  + f"   >= 80 % on {int((medians >= GOAL_MEDIAN).sum())} of {medians.size}")
+        ABLATION_FILE.write_text(json.dumps(ablation, indent=1) + "\n")
+        print(f"written to {ABLATION_FILE}")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

@@ -10,7 +10,8 @@ from elastolab.dqn import ACTIONS
 from elastolab.dqn.agent import load, save
 from elastolab.dqn.network import Adam, QNetwork, double_dqn_target
 from elastolab.dqn.smoothing import raw_profile, smooth
-from elastolab.dqn.training import RECIPE, TABLE1, DQNConfig, n_step_transitions, train
+from elastolab.dqn.training import (RECIPE, TABLE1, DQNConfig, ReplayBuffer, n_step_transitions,
+                                    train)
 
 
 def _handcrafted(values_of_state):
@@ -102,6 +103,23 @@ def test_adam_matches_the_published_update():
     for _ in range(3):
         opt.step(np.array([2.0]))
     assert x[0] == pytest.approx(1.0 - 3 * 0.1, abs=1e-6)  # constant gradient: lr per step
+
+
+def test_replay_buffer_keeps_only_the_most_recent_transitions():
+    buffer = ReplayBuffer(seeds=1, capacity=5)
+    for start in (0, 3, 6):  # 9 transitions into a ring of 5: 0..3 are overwritten
+        k = np.arange(start, start + 3, dtype=np.float32)[None]
+        buffer.add(np.stack([k, k], -1), k.astype(np.int64), k, np.stack([k, k], -1), k)
+    assert buffer.size == 5
+    assert sorted(buffer.action[0].tolist()) == [4, 5, 6, 7, 8]
+    obs, action, ret, next_obs, discount = buffer.sample([np.random.default_rng(0)], 200)
+    assert set(action[0].tolist()) == {4, 5, 6, 7, 8}
+    np.testing.assert_array_equal(obs[0, :, 0], action[0])  # rows stay aligned
+
+
+def test_a_buffer_smaller_than_one_round_of_episodes_is_refused():
+    with pytest.raises(ValueError, match="buffer_size must be at least envs"):
+        train(RECIPE.replace(episodes=1, buffer_size=100), seeds=[0], progress=False)
 
 
 def test_training_is_reproducible_for_a_seed():

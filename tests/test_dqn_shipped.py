@@ -54,3 +54,20 @@ def test_train_command_writes_a_loadable_checkpoint(tmp_path, capsys):
 def test_train_command_rejects_bad_values(argv, name, tmp_path, capsys):
     assert main(["train", "--out", str(tmp_path), *argv]) == 2
     assert name in capsys.readouterr().err
+
+
+def test_shipped_buffer_ablation_matches_the_recipe_and_is_readable(tmp_path):
+    import dataclasses
+
+    from elastolab.dqn.ablation import BUFFER_SIZES, load_buffer_ablation
+    from elastolab.dqn.training import RECIPE
+
+    data = load_buffer_ablation()
+    assert data["config"] == dataclasses.asdict(RECIPE)  # stale if the recipe changed since
+    assert sorted(int(s) for s in data["curves"]) == sorted(BUFFER_SIZES)
+    for curve in data["curves"].values():
+        assert curve["smoothed_reduction"].shape == (len(curve["episode"]), len(data["seeds"]))
+        assert curve["episode"][-1] == RECIPE.episodes
+    (tmp_path / "broken.json").write_text("{not json")
+    with pytest.raises(ValueError, match="unreadable"):
+        load_buffer_ablation(tmp_path / "broken.json")

@@ -1,0 +1,68 @@
+"""The replay-buffer ablation of chapter 3: the recipe with a buffer of 1e6 against 5,000.
+
+``benchmarks/train_dqn.py --ablation`` runs it (about two minutes on 2 cores) and writes
+``elastolab/data/dqn/buffer_ablation.json``, which chapter 3 loads and plots.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .agent import SHIPPED
+from .training import RECIPE, train
+
+__all__ = ["BUFFER_SIZES", "ABLATION_FILE", "run_buffer_ablation", "load_buffer_ablation",
+           "last_third_median"]
+
+BUFFER_SIZES = (1_000_000, 5_000)
+"""Table 1's buffer and the recipe's (transitions)."""
+
+ABLATION_FILE = SHIPPED / "buffer_ablation.json"
+"""Where the shipped ablation result lives."""
+
+
+def last_third_median(smoothed_reduction) -> np.ndarray:
+    """Median over the last third of the validations, per seed.
+
+    ``smoothed_reduction`` has shape (validations, seeds); the result has shape (seeds,).
+
+    Examples
+    --------
+    >>> last_third_median([[0.0], [0.1], [0.5], [0.9], [0.7], [0.8]]).tolist()
+    [0.75]
+    """
+    values = np.asarray(smoothed_reduction, dtype=float)
+    return np.median(values[2 * len(values) // 3:], axis=0)
+
+
+def run_buffer_ablation(seeds=range(5), sizes=BUFFER_SIZES, progress: bool = True) -> dict:
+    """Train :data:`~elastolab.dqn.training.RECIPE` with every buffer size on ``seeds``.
+
+    Returns a JSON-ready dict: ``config`` (the recipe), ``seeds``, and per size (as a string) the
+    validated ``episode`` numbers and the greedy ``smoothed_reduction`` (validations, seeds).
+    """
+    seeds = list(seeds)
+    curves = {}
+    for size in sizes:
+        result = train(RECIPE.replace(buffer_size=int(size)), seeds=seeds, progress=progress)
+        curves[str(size)] = {"episode": [e["episode"] for e in result.log],
+                             "smoothed_reduction": [e["smoothed_reduction"] for e in result.log],
+                             "wall_time_s": result.wall_time}
+    return {"config": dataclasses.asdict(RECIPE), "seeds": seeds, "curves": curves}
+
+
+def load_buffer_ablation(path=ABLATION_FILE) -> dict:
+    """Read an ablation written by ``benchmarks/train_dqn.py --ablation``; arrays as numpy."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+        for curve in data["curves"].values():
+            curve["smoothed_reduction"] = np.asarray(curve["smoothed_reduction"], dtype=float)
+            curve["episode"] = np.asarray(curve["episode"])
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as error:
+        raise ValueError(f"buffer ablation file {str(path)!r} is unreadable: {error}") from None
+    return data
