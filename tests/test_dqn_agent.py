@@ -171,3 +171,17 @@ def test_bad_checkpoints_give_value_errors(tmp_path):
 def test_bad_config_values_name_the_parameter(changes, name):
     with pytest.raises(ValueError, match=name):
         DQNConfig(**changes)
+
+
+def test_linear_feedback_yardstick_reaches_the_issue_figures():
+    from elastolab.dqn.feedback import linear_feedback_corrections
+    from elastolab.dqn.training import score_corrections
+
+    reference = el.rest_to_rest(0.55, 0.4)
+    corrections = linear_feedback_corrections(reference)
+    score = score_corrections(corrections, reference, el.TESTBED)
+    # a = 1.5 e + 0.03 e': about 99 % raw and 94 % after smoothing (issue 3)
+    assert score["raw_reduction"][0] > 0.97 and score["smoothed_reduction"][0] > 0.9
+    np.testing.assert_array_equal(linear_feedback_corrections(reference, gain=0, rate_gain=0), 0.0)
+    with pytest.raises(ValueError, match="gain"):
+        linear_feedback_corrections(reference, gain=-1.0)

@@ -52,7 +52,7 @@ from ..trajectory import rest_to_rest
 from .dynamics import ACTIONS
 from .network import Adam, QNetwork, double_dqn_target
 from .smoothing import raw_profile, raw_residual, smooth
-from .vector_env import VectorElasticHandling
+from .vector_env import VectorElasticHandling, rollout
 
 __all__ = ["DQNConfig", "TABLE1", "RECIPE", "CONFIGS", "TrainingResult", "train", "evaluate",
            "score_corrections", "greedy_corrections"]
@@ -176,13 +176,8 @@ def n_step_transitions(obs, actions, rewards, gamma: float, n: int):
 
 def greedy_corrections(network: QNetwork, envs: VectorElasticHandling) -> np.ndarray:
     """Corrections a_k (count, K) in m of the greedy policy of every network (one env each)."""
-    obs = envs.reset()
-    actions = []
-    for _ in range(envs.steps):
-        a = network(obs.astype(np.float32)[:, None, :])[:, 0].argmax(axis=-1)
-        obs, _, _ = envs.step(a)
-        actions.append(a)
-    return ACTIONS[np.stack(actions, axis=1)]
+    return rollout(lambda obs: network(obs.astype(np.float32)[:, None, :])[:, 0].argmax(axis=-1),
+                   envs)
 
 
 def evaluate(network: QNetwork, load: ElasticLoad = TESTBED, duration: float = 0.4,

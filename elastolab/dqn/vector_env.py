@@ -15,7 +15,7 @@ from ..load import TESTBED, ElasticLoad
 from ..trajectory import Trajectory, rest_to_rest
 from .dynamics import ACTIONS, CorrectionDynamics
 
-__all__ = ["VectorElasticHandling", "OBSERVATION_SCALE", "ACTION_PENALTY"]
+__all__ = ["VectorElasticHandling", "OBSERVATION_SCALE", "ACTION_PENALTY", "rollout"]
 
 OBSERVATION_SCALE = np.array([0.002, 0.05])
 """Units of the observation: e in 2 mm, e' in 0.05 m/s: order one where a good policy keeps them."""
@@ -103,3 +103,22 @@ class VectorElasticHandling:
             error = model.error(self.k, self.deviation, np.zeros_like(a))  # TCP at the goal
         self.correction, self.last_error = a, error
         return error / OBSERVATION_SCALE, reward, done
+
+
+def rollout(policy, envs: VectorElasticHandling) -> np.ndarray:
+    """Corrections a_k (num_envs, K) in m of a deterministic ``policy`` run in ``envs``.
+
+    ``policy`` maps observations (num_envs, 2) to action indices (num_envs,).
+
+    Examples
+    --------
+    >>> rollout(lambda obs: np.full(len(obs), 50), VectorElasticHandling(2)).shape
+    (2, 40)
+    """
+    obs = envs.reset()
+    actions = []
+    for _ in range(envs.steps):
+        a = np.asarray(policy(obs))
+        obs, _, _ = envs.step(a)
+        actions.append(a)
+    return ACTIONS[np.stack(actions, axis=1)]
