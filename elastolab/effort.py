@@ -34,7 +34,8 @@ METHOD_SOURCES = {
             "dqn/training.py", "dqn/smoothing.py", "dqn/agent.py", "dqn/command.py"],
 }
 """What implements each method: functions, or module files under ``elastolab/``.
-The Double DQN's teaching extras (exercises, the overestimation demo) are not counted."""
+The Double DQN's teaching extras (exercises, the overestimation demo, the linear-feedback
+yardstick, the replay-buffer ablation) are not counted."""
 
 
 def code_lines(source: str) -> int:
