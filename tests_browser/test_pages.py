@@ -25,6 +25,7 @@ from conftest import PHONE
 # Pages with several animated meshcat scenes keep a software-rendered WebGL busy on the page's
 # own thread (srcdoc iframes share it): element queries can wait that long on 2 loaded cores.
 LOAD_TIMEOUT_MS = 120_000
+ANIMATION_CHECKS = 6  # screenshots 0.7 s apart until the 3D scene shows a new frame
 # WCAG's minimum contrast for graphics. Measured as shown (scaled to the column, antialiased),
 # labels drawn at 6:1 in the PNG measure about 3.5:1; the transparent mid-grey style the course
 # first had measured 2.5-2.8:1 on the dark-mode image card, and fails.
@@ -167,15 +168,20 @@ def _check_3d_views(page) -> list[str]:
             continue
         page.wait_for_timeout(1000)
         first = _canvas_pixels(element)
-        page.wait_for_timeout(700)
-        second = _canvas_pixels(element)
         flat = first.reshape(-1, 3)
         background = np.median(flat, axis=0)
         drawn = np.mean(np.abs(flat - background).max(axis=1) > 8)
         if drawn < 0.01:
             problems.append(f"meshcat iframe {i}: canvas is blank ({drawn:.2%} of pixels drawn)")
-        if not np.any(np.abs(first - second).max(axis=2) > 8):
-            problems.append(f"meshcat iframe {i}: animation does not advance (two frames 0.7 s apart are equal)")
+        # Software WebGL on a busy machine may draw a four-robot scene at under 1 frame/s:
+        # the animation must show a new frame within ANIMATION_CHECKS * 0.7 s.
+        for _ in range(ANIMATION_CHECKS):
+            page.wait_for_timeout(700)
+            if np.any(np.abs(first - _canvas_pixels(element)).max(axis=2) > 8):
+                break
+        else:
+            problems.append(f"meshcat iframe {i}: animation does not advance "
+                            f"(no new frame in {ANIMATION_CHECKS * 0.7:.1f} s)")
     return problems
 
 
