@@ -1,7 +1,7 @@
 """Benchmark: elastolab's Double DQN against Stable-Baselines3's DQN, and the course's goal.
 
-Run: ``.venv/bin/python benchmarks/train_dqn.py [--goal] [--table1] [--sb3] [--ablation]
-[--seeds N]`` (no flag: the first three).
+Run: ``.venv/bin/python benchmarks/train_dqn.py [--goal] [--table1] [--sb3] [--sb3-recipe]
+[--ablation] [--seeds N]`` (no flag: the first three).
 
 * ``--goal``: the RECIPE configuration on seeds 0..4, each seed trained alone,
   timed alone; prints the delivered agent's smoothed reduction (re-evaluated),
@@ -16,6 +16,8 @@ Run: ``.venv/bin/python benchmarks/train_dqn.py [--goal] [--table1] [--sb3] [--a
   the Double DQN target of eq. (6).  Its greedy policy is validated every 10
   episodes exactly as elastolab's (smoothed reduction); prints the same
   figures and the wall-time ratio SB3 / elastolab for the same steps.
+* ``--sb3-recipe``: Stable-Baselines3's DQN with the RECIPE settings it can
+  express (see :func:`run_sb3`), to tell the settings from the rest of the recipe.
 * ``--ablation``: the RECIPE with Table 1's replay buffer (1e6 transitions)
   against its own (5,000), seeds trained together as one batched network;
   prints the median of the last third per seed and writes
@@ -83,19 +85,32 @@ def goal_verdict(rows):
 
 
 def run_sb3(config, seeds):
-    """SB3 DQN (vanilla target) with Table-1 settings on the registered environment."""
+    """SB3 DQN (vanilla target) with the settings of ``config`` that SB3 can express.
+
+    Same environment, lock-step copies (a vectorised env of ``config.envs``), one gradient step
+    per lock-step round, n-step returns, the Adam step-size schedule, target copies counted in
+    gradient steps, buffer, batch, gamma.  Not expressible: exploration local to the greedy
+    action (SB3 explores uniformly; its eps decays linearly to the same floor at the same
+    episode) and delivering the best validated network (SB3 delivers the last; "best" is printed).
+    SB3 also uses a Huber loss and clips gradients at norm 10 (its defaults).
+    """
     import gymnasium as gym
     import torch
     from stable_baselines3 import DQN
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import DummyVecEnv
 
     import elastolab.dqn  # noqa: F401  (registers the environment)
     from elastolab.dqn import ACTIONS
 
     reference = rest_to_rest(config.distance, config.duration)
     steps_per_episode = round(config.duration / config.control_step)
-    budget = config.episodes * steps_per_episode
+    budget = config.episodes * config.envs * steps_per_episode  # environment steps
+    final_lr = config.final_learning_rate or config.learning_rate
     rows = []
+
+    def learning_rate(progress_remaining):  # SB3 counts progress from 1 down to 0
+        return final_lr + progress_remaining * (config.learning_rate - final_lr)
 
     class Validate(BaseCallback):
         def __init__(self):
@@ -103,7 +118,7 @@ def run_sb3(config, seeds):
             self.log, self.start = [], time.perf_counter()
 
         def _on_step(self):
-            if self.num_timesteps % (config.validate_every * steps_per_episode) == 0:
+            if self.num_timesteps % (config.validate_every * steps_per_episode * config.envs) == 0:
                 env = gym.make("elastolab/ElasticHandling-v0").unwrapped
                 obs, _ = env.reset()
                 corrections = []
@@ -120,14 +135,15 @@ def run_sb3(config, seeds):
 
     for seed in seeds:
         torch.manual_seed(seed)
-        env = gym.make("elastolab/ElasticHandling-v0")
-        decay_steps = np.log(1.0 / config.exploration_min) / config.exploration_decay
-        model = DQN("MlpPolicy", env, learning_rate=config.learning_rate, gamma=config.gamma,
-                    buffer_size=config.buffer_size, batch_size=config.batch_size,
-                    target_update_interval=config.target_update, learning_starts=config.learning_starts,
-                    train_freq=1, gradient_steps=1, exploration_initial_eps=1.0,
-                    exploration_final_eps=config.exploration_min,
-                    exploration_fraction=min(1.0, decay_steps * steps_per_episode / budget),
+        env = DummyVecEnv([lambda: gym.make("elastolab/ElasticHandling-v0")] * config.envs)
+        decay_episodes = np.log(1.0 / config.exploration_min) / config.exploration_decay
+        model = DQN("MlpPolicy", env, learning_rate=learning_rate, gamma=config.gamma,
+                    n_steps=config.n_step, buffer_size=config.buffer_size,
+                    batch_size=config.batch_size, learning_starts=config.learning_starts,
+                    target_update_interval=config.target_update * config.envs,  # in env steps
+                    train_freq=1, gradient_steps=config.updates_per_step,
+                    exploration_initial_eps=1.0, exploration_final_eps=config.exploration_min,
+                    exploration_fraction=min(1.0, decay_episodes / config.episodes),
                     policy_kwargs=dict(net_arch=[48]), seed=seed, device="cpu", verbose=0)
         callback = Validate()
         began = time.perf_counter()
@@ -143,10 +159,11 @@ def main():
     parser.add_argument("--goal", action="store_true")
     parser.add_argument("--table1", action="store_true")
     parser.add_argument("--sb3", action="store_true")
+    parser.add_argument("--sb3-recipe", action="store_true")
     parser.add_argument("--ablation", action="store_true")
     parser.add_argument("--seeds", type=int, default=None, help="number of seeds")
     args = parser.parse_args()
-    every = not (args.goal or args.table1 or args.sb3 or args.ablation)
+    every = not (args.goal or args.table1 or args.sb3 or args.sb3_recipe or args.ablation)
     print(f"cores: {os.cpu_count()}, load average before: {os.getloadavg()[0]:.2f}")
     if args.goal or every:
         print(f"\nRECIPE configuration ({RECIPE.episodes} episodes x {RECIPE.envs} environments, "
@@ -164,6 +181,10 @@ def main():
         ratio = np.mean([r["wall_time"] for r in sb3_rows]) / np.mean(
             [r["wall_time"] for r in table1_rows])
         print(f"\nwall time SB3 / elastolab for the same {TABLE1.episodes * 40} steps: {ratio:.1f}x")
+    if args.sb3_recipe:
+        print("\nRECIPE settings that SB3 can express, Stable-Baselines3 DQN (vanilla target, uniform "
+              "exploration, last network delivered)\n" + HEADER)
+        run_sb3(RECIPE, range(args.seeds or 3))
     if args.ablation:
         ablation = run_buffer_ablation(range(args.seeds or 5))
         print("\nreplay buffer ablation, RECIPE otherwise (median smoothed reduction, last third)")
