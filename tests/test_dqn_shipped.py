@@ -10,7 +10,7 @@ import pytest
 import elastolab as el
 from elastolab.cli import main
 from elastolab.dqn.agent import SHIPPED, load, shipped_agent
-from elastolab.dqn.training import CONFIGS, evaluate
+from elastolab.dqn.training import CONFIGS, evaluate, train
 
 
 def test_shipped_agent_reaches_its_reported_reduction_when_re_evaluated():
@@ -20,6 +20,17 @@ def test_shipped_agent_reaches_its_reported_reduction_when_re_evaluated():
     scores = evaluate(agent.network)  # simulated now, not read from a file
     assert scores["smoothed_reduction"][0] == pytest.approx(info["best_smoothed_reduction"], abs=1e-9)
     assert scores["smoothed_reduction"][0] >= 0.9
+
+
+def test_retraining_the_shipped_configuration_reproduces_its_quality():
+    """The whole training run behind the shipped agent (about 30 s): good and stable again."""
+    from elastolab.dqn.ablation import last_third_median
+
+    agent = shipped_agent()
+    result = train(agent.config, seeds=[agent.seed], progress=False)
+    assert evaluate(result.network)["smoothed_reduction"][0] >= 0.9
+    curve = [entry["smoothed_reduction"] for entry in result.log]
+    assert last_third_median(curve)[0] >= 0.8
 
 
 def test_dqn_design_is_the_smoothed_profile_at_rest_at_both_ends():
