@@ -26,9 +26,8 @@ Two named configurations:
      - d a'), so Q(s, a) is an average over the moments at which the policy
      visits s.  Old transitions were collected by other policies, which
      visit s at other moments: fitted together with new ones, they give
-     targets that fit no policy.  Measured with ``benchmarks/train_dqn.py``
-     and on seeds 0-9: with 1e6 the median smoothed reduction over the last
-     third of training was >= 80 % on 1 of 5 seeds; with 5,000 on 10 of 10.
+     targets that fit no policy.  ``benchmarks/train_dqn.py --ablation``
+     measures it (chapter 3 shows the shipped result).
 
 All seed sources (python ``random``, numpy, the network initialisation, the
 exploration and replay generators) derive from the seed, so a run is
