@@ -16,13 +16,25 @@ from .agent import SHIPPED
 from .training import RECIPE, train
 
 __all__ = ["BUFFER_SIZES", "ABLATION_FILE", "run_buffer_ablation", "load_buffer_ablation",
-           "last_third_median"]
+           "last_third", "last_third_median"]
 
 BUFFER_SIZES = (1_000_000, 5_000)
 """Table 1's buffer and the recipe's (transitions)."""
 
 ABLATION_FILE = SHIPPED / "buffer_ablation.json"
 """Where the shipped ablation result lives."""
+
+
+def last_third(values) -> np.ndarray:
+    """The entries of the last third of training: where the course judges stability.
+
+    Examples
+    --------
+    >>> last_third([0.0, 0.1, 0.5, 0.9, 0.7, 0.8]).tolist()
+    [0.7, 0.8]
+    """
+    values = np.asarray(values)
+    return values[2 * len(values) // 3:]
 
 
 def last_third_median(smoothed_reduction) -> np.ndarray:
@@ -35,8 +47,7 @@ def last_third_median(smoothed_reduction) -> np.ndarray:
     >>> last_third_median([[0.0], [0.1], [0.5], [0.9], [0.7], [0.8]]).tolist()
     [0.75]
     """
-    values = np.asarray(smoothed_reduction, dtype=float)
-    return np.median(values[2 * len(values) // 3:], axis=0)
+    return np.median(last_third(np.asarray(smoothed_reduction, dtype=float)), axis=0)
 
 
 def run_buffer_ablation(seeds=range(5), sizes=BUFFER_SIZES, progress: bool = True) -> dict:

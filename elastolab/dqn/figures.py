@@ -11,7 +11,7 @@ import numpy as np
 
 from .. import _plotstyle as style
 from ..trajectory import Trajectory
-from .ablation import last_third_median
+from .ablation import last_third, last_third_median
 
 __all__ = ["learning_curve", "corrections", "buffer_ablation"]
 
@@ -76,7 +76,7 @@ def buffer_ablation(ablation: dict, threshold: float = 0.8):
     figure, axes = style.new_figure(8.0, 3.2, ncols=len(curves), sharey=True)
     for ax, (size, curve) in zip(np.atleast_1d(axes), curves.items()):
         episodes, values = curve["episode"], 100 * np.asarray(curve["smoothed_reduction"])
-        first = episodes[2 * len(episodes) // 3]
+        first = last_third(episodes)[0]
         ax.axvspan(first, episodes[-1], color=style.INK, alpha=0.08, lw=0)
         ax.plot(episodes, values, lw=0.8)
         for median in last_third_median(curve["smoothed_reduction"]):
