@@ -11,8 +11,10 @@ import os
 import tempfile
 import time
 
-from elastolab import experiments
-from elastolab.widgets import explorer
+import elastolab as el
+from elastolab.cli.compare import compare
+from elastolab.evaluation.experiments import available_methods
+from elastolab.presentation.widgets import explorer
 
 TARGET_COMPARE_S = 10.0
 TARGET_UPDATE_S = 1.0
@@ -23,10 +25,10 @@ def main():
     load = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as out:
         began, cpu = time.perf_counter(), time.process_time()
-        summary = experiments.compare("all", runs=10, out=out)
+        summary = compare("all", runs=10, out=out)
         seconds, cpu = time.perf_counter() - began, time.process_time() - cpu
-    methods = [m for m in experiments.available_methods() if m not in summary["unavailable"]]
-    runs = 10 * len(methods) * (len(experiments.MOTION_TIMES) + len(experiments.PLANT_MASSES))
+    methods = [m for m in available_methods() if m not in summary["unavailable"]]
+    runs = 10 * len(methods) * (len(el.PAPER.motion_times) + len(el.PAPER.plant_masses))
     print(f"cores: {cores}, load average before: {load:.2f}")
     print(f"compare all: {seconds:.2f} s wall ({cpu:.2f} s CPU) for {runs} testbed runs + ideal plant + "
           f"{len(summary['files'])} files (methods: {', '.join(methods)}); "

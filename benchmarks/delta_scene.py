@@ -10,7 +10,7 @@ that other work may be sharing: the load average is printed with them.
 import os
 import time
 
-import elastolab.delta as delta
+import elastolab.presentation.delta as delta
 
 REPEATS = 3
 

@@ -36,9 +36,9 @@ import time
 
 import numpy as np
 
-from elastolab.dqn.ablation import ABLATION_FILE, last_third_median, run_buffer_ablation
-from elastolab.dqn.training import RECIPE, TABLE1, evaluate, score_corrections, train
-from elastolab.trajectory import rest_to_rest
+from elastolab.designs.dqn.ablation import ABLATION_FILE, last_third_median, run_buffer_ablation
+from elastolab.designs.dqn.training import RECIPE, TABLE1, evaluate, score_corrections, train
+from elastolab.model.trajectory import rest_to_rest
 
 GOAL_REDUCTION, GOAL_SEEDS, GOAL_SECONDS, GOAL_MEDIAN = 0.90, 4, 60.0, 0.80
 
@@ -100,8 +100,8 @@ def run_sb3(config, seeds):
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    import elastolab.dqn  # noqa: F401  (registers the environment)
-    from elastolab.dqn import ACTIONS
+    import elastolab.designs.dqn  # noqa: F401  (registers the environment)
+    from elastolab.designs.dqn.dynamics import ACTIONS
 
     reference = rest_to_rest(config.distance, config.duration)
     steps_per_episode = round(config.duration / config.control_step)

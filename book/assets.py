@@ -13,7 +13,7 @@ Layout of the site root after the build::
     ipywidgets/embed-amd.js    npm @jupyter-widgets/html-manager (with its font files)
     chapters/@jupyter-widgets/ the same font files, where icon widgets on chapter pages ask
     mathjax/tex-mml-chtml.js   npm mathjax (es5 build, with fonts and lazily loaded parts)
-    meshcat/main.min.js        meshcat-python wheel (elastolab.delta.install_viewer)
+    meshcat/main.min.js        meshcat-python wheel (elastolab.presentation.delta.install_viewer)
 
 Usage: ``python book/assets.py`` (the Makefile's ``assets`` step).
 """
@@ -24,7 +24,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from elastolab.delta import install_viewer
+from elastolab.presentation.delta import install_viewer
 
 ROOT = Path(__file__).resolve().parent.parent
 NODE_MODULES = ROOT / "node_modules"

@@ -4,6 +4,15 @@ The package behind the course that reproduces Kaczor et al., "Trajectory
 Optimization for the Handling of Elastically Coupled Objects via
 Reinforcement Learning and Flatness-Based Control".
 
+Its layers import downwards only::
+
+    model         load, trajectory, simulator, the paper's scenario
+    designs       flatness-based control, the Double DQN, ... (METHODS, design)
+    evaluation    residual metric, virtual testbed, experiments, analysis
+    presentation  figures, tables, explorers, the meshcat delta robot
+    course        exercise checkers and chapter helpers
+    cli           python -m elastolab
+
 Examples
 --------
 >>> import elastolab as el
@@ -14,30 +23,47 @@ Examples
 True
 """
 
-from .design import METHODS, design, solid
-from .flatness import (
+import importlib.util as _importlib_util
+
+from .designs import (
+    METHODS,
+    MethodUnavailable,
+    design,
     fbc,
     fbc_damping,
     flat_output_trajectory,
     object_from_flat_output,
+    solid,
     tcp_from_flat_output,
 )
-from .load import TESTBED, ElasticLoad
-from .metrics import reduction, residual_acceleration, undamped_residual
-from .simulator import ExactSolution, Response, simulate
-from .trajectory import Trajectory, rest_to_rest
+from .designs.dqn import ENV_ID
+from .evaluation.metrics import reduction, residual_acceleration, undamped_residual
+from .model import (
+    PAPER,
+    TESTBED,
+    ElasticLoad,
+    ExactSolution,
+    Response,
+    Scenario,
+    Trajectory,
+    rest_to_rest,
+    simulate,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "ElasticLoad",
     "TESTBED",
+    "Scenario",
+    "PAPER",
     "Trajectory",
     "rest_to_rest",
     "ExactSolution",
     "Response",
     "simulate",
     "METHODS",
+    "MethodUnavailable",
     "design",
     "solid",
     "fbc",
@@ -48,4 +74,22 @@ __all__ = [
     "residual_acceleration",
     "reduction",
     "undamped_residual",
+    "ENV_ID",
 ]
+
+
+def _register_environment() -> None:
+    """Register the Gymnasium environment by id (the one import side effect of the package).
+
+    Registration stores the entry point as a string: neither the environment
+    module nor torch is imported until ``gymnasium.make`` is called.
+    """
+    if _importlib_util.find_spec("gymnasium") is None:
+        return
+    import gymnasium
+
+    if ENV_ID not in gymnasium.registry:
+        gymnasium.register(id=ENV_ID, entry_point="elastolab.designs.dqn.env:ElasticHandlingEnv")
+
+
+_register_environment()

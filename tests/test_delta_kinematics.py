@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from elastolab.delta import D4_1100, DeltaGeometry, elbows, forward_kinematics, inverse_kinematics, is_reachable
+from elastolab.presentation.delta import D4_1100, DeltaGeometry, elbows, forward_kinematics, inverse_kinematics, is_reachable
 
 G = D4_1100
 

@@ -24,7 +24,7 @@ import psutil
 import pytest
 from nbclient import NotebookClient
 
-import elastolab.delta as delta
+import elastolab.presentation.delta as delta
 
 SESSION_START = time.time()
 
@@ -141,10 +141,10 @@ def test_scenes_and_explorer_need_no_server(server_forbidden):
 
 
 CHAPTER_LIKE_CELLS = [
-    "import os\nimport elastolab as el\nimport elastolab.delta",
-    "scene = el.delta.show_move('solid', slow_motion=2.0)\nassert scene.moves[0].residual > 10\nscene",
-    "el.delta.compare_moves(['solid', 'fbc', 'fbc_damping'], after=0.5)",
-    "explorer = el.delta.live_explorer(after=0.3)\nexplorer.mass.value = 0.5\nexplorer",
+    "import os\nfrom elastolab.presentation import delta",
+    "scene = delta.show_move('solid', slow_motion=2.0)\nassert scene.moves[0].residual > 10\nscene",
+    "delta.compare_moves(['solid', 'fbc', 'fbc_damping'], after=0.5)",
+    "explorer = delta.live_explorer(after=0.3)\nexplorer.mass.value = 0.5\nexplorer",
     "print(os.getpid())",
 ]
 

@@ -10,9 +10,9 @@ import umsgpack
 from scipy.spatial.transform import Rotation
 
 import elastolab as el
-from elastolab.delta import D4_1100, LoadDrawing, animate_moves, compare_moves, forward_kinematics, show_move
-from elastolab.delta import live_explorer, set_viewer
-from elastolab.delta.recorder import SceneRecorder, iframe, install_viewer, meshcat_geometry, viewer_script_path
+from elastolab.presentation.delta import D4_1100, LoadDrawing, animate_moves, compare_moves, forward_kinematics, show_move
+from elastolab.presentation.delta import live_explorer, set_viewer
+from elastolab.presentation.delta.recorder import SceneRecorder, iframe, install_viewer, meshcat_geometry, viewer_script_path
 
 G, DRAWING = D4_1100, LoadDrawing()
 LEAD = 0.3  # the scenes' default rest before the move, s
@@ -156,7 +156,7 @@ def test_slow_motion_stretches_the_clip(slow):
 
 def test_caption_states_the_scale_and_the_residuals(scene):
     assert "spring deflection y - u drawn 3x enlarged" in scene.caption
-    assert "solid (red, residual 12.9 m/s^2)" in scene.caption
+    assert "solid (grey, residual 12.9 m/s^2)" in scene.caption
     assert "drawn 3x enlarged" in scene.html("shared")
 
 
@@ -165,12 +165,12 @@ def test_default_comparison_has_every_registered_method_that_can_design(monkeypa
     monkeypatch.setitem(el.METHODS, "late", lambda reference, load: el.fbc(reference, load.with_mass(0.3)))
 
     def broken(reference, load):
-        raise ValueError("no agent here")
+        raise el.MethodUnavailable("no agent here")
 
     monkeypatch.setitem(el.METHODS, "broken", broken)
     scene = compare_moves(after=0.1)
     assert [m.method for m in scene.moves] == [m for m in el.METHODS if m != "broken"]
-    assert "late (grey" in scene.caption and "left out: broken (no agent here)" in scene.caption
+    assert "late (sky blue" in scene.caption and "left out: broken (no agent here)" in scene.caption
     assert scene.left_out == {"broken": "no agent here"}
     with pytest.raises(ValueError, match="no agent here"):
         compare_moves(["solid", "broken"])

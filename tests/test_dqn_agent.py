@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 import elastolab as el
-from elastolab.dqn import ACTIONS
-from elastolab.dqn.agent import load, save
-from elastolab.dqn.network import Adam, QNetwork, double_dqn_target
-from elastolab.dqn.smoothing import raw_profile, smooth
-from elastolab.dqn.training import (RECIPE, TABLE1, DQNConfig, ReplayBuffer, n_step_transitions,
+from elastolab.designs.dqn.dynamics import ACTIONS
+from elastolab.designs.dqn.agent import load, save
+from elastolab.designs.dqn.network import Adam, QNetwork, double_dqn_target
+from elastolab.designs.dqn.smoothing import raw_profile, smooth
+from elastolab.designs.dqn.training import (RECIPE, TABLE1, DQNConfig, ReplayBuffer, n_step_transitions,
                                     train)
 
 
@@ -174,8 +174,8 @@ def test_bad_config_values_name_the_parameter(changes, name):
 
 
 def test_linear_feedback_yardstick_reaches_the_issue_figures():
-    from elastolab.dqn.feedback import linear_feedback_corrections
-    from elastolab.dqn.training import score_corrections
+    from elastolab.designs.dqn.feedback import linear_feedback_corrections
+    from elastolab.designs.dqn.training import score_corrections
 
     reference = el.rest_to_rest(0.55, 0.4)
     corrections = linear_feedback_corrections(reference)

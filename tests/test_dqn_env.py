@@ -8,9 +8,12 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import elastolab as el
-from elastolab.dqn import ACTIONS, ENV_ID, ElasticHandlingEnv, VectorElasticHandling
-from elastolab.dqn.smoothing import deployed, raw_profile
-from elastolab.dqn.vector_env import ACTION_PENALTY, OBSERVATION_SCALE
+from elastolab import ENV_ID
+from elastolab.designs.dqn.dynamics import ACTIONS
+from elastolab.designs.dqn.env import ElasticHandlingEnv
+from elastolab.designs.dqn.vector_env import VectorElasticHandling
+from elastolab.designs.dqn.smoothing import deployed, raw_profile
+from elastolab.designs.dqn.vector_env import ACTION_PENALTY, OBSERVATION_SCALE
 
 
 def test_registered_env_passes_gymnasium_checker():

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import elastolab as el
-from elastolab.dqn import figures
-from elastolab.dqn.ablation import last_third_median, load_buffer_ablation
-from elastolab.dqn.agent import SHIPPED, shipped_agent
+from elastolab.presentation import learning_figures as figures
+from elastolab.designs.dqn.ablation import last_third_median, load_buffer_ablation
+from elastolab.designs.dqn.agent import SHIPPED, shipped_agent
 
 
 def test_corrections_draws_raw_smoothed_and_the_feedforward_in_mm():

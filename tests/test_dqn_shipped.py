@@ -9,8 +9,8 @@ import pytest
 
 import elastolab as el
 from elastolab.cli import main
-from elastolab.dqn.agent import SHIPPED, load, shipped_agent
-from elastolab.dqn.training import CONFIGS, evaluate, train
+from elastolab.designs.dqn.agent import SHIPPED, load, shipped_agent
+from elastolab.designs.dqn.training import CONFIGS, evaluate, train
 
 
 def test_shipped_agent_reaches_its_reported_reduction_when_re_evaluated():
@@ -24,7 +24,7 @@ def test_shipped_agent_reaches_its_reported_reduction_when_re_evaluated():
 
 def test_retraining_the_shipped_configuration_reproduces_its_quality():
     """The whole training run behind the shipped agent (about 30 s): good and stable again."""
-    from elastolab.dqn.ablation import last_third_median
+    from elastolab.designs.dqn.ablation import last_third_median
 
     agent = shipped_agent()
     result = train(agent.config, seeds=[agent.seed], progress=False)
@@ -44,10 +44,12 @@ def test_dqn_design_is_the_smoothed_profile_at_rest_at_both_ends():
     assert el.reduction(el.residual_acceleration(u, el.TESTBED), solid) >= 0.9
 
 
-def test_import_elastolab_does_not_import_torch_or_gymnasium():
-    code = "import sys, elastolab; print('torch' in sys.modules, 'gymnasium' in sys.modules)"
+def test_import_elastolab_registers_the_environment_without_importing_torch_or_the_env():
+    code = ("import sys, elastolab, gymnasium; "
+            "print('torch' in sys.modules, 'elastolab.designs.dqn.env' in sys.modules, "
+            "elastolab.ENV_ID in gymnasium.registry)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.split() == ["False", "False"]
+    assert out.stdout.split() == ["False", "False", "True"]
 
 
 def test_train_command_writes_a_loadable_checkpoint(tmp_path, capsys):
@@ -70,8 +72,8 @@ def test_train_command_rejects_bad_values(argv, name, tmp_path, capsys):
 def test_shipped_buffer_ablation_matches_the_recipe_and_is_readable(tmp_path):
     import dataclasses
 
-    from elastolab.dqn.ablation import BUFFER_SIZES, load_buffer_ablation
-    from elastolab.dqn.training import RECIPE
+    from elastolab.designs.dqn.ablation import BUFFER_SIZES, load_buffer_ablation
+    from elastolab.designs.dqn.training import RECIPE
 
     data = load_buffer_ablation()
     assert data["config"] == dataclasses.asdict(RECIPE)  # stale if the recipe changed since

@@ -4,7 +4,8 @@ import json
 
 import pytest
 
-from elastolab import effort
+from elastolab.evaluation import effort
+from elastolab.presentation.tables import effort_table
 
 SOURCE = '''"""Module docstring,
 two lines."""
@@ -46,7 +47,7 @@ def test_training_time_reads_the_shipped_config(tmp_path):
 
 
 def test_table_lists_every_method_as_html_and_markdown():
-    table = effort.table()
+    table = effort_table()
     assert [row[0] for row in table.rows] == list(effort.METHOD_SOURCES)
-    assert "<table>" in table._repr_html_() and "<td>elastolab.design.solid</td>" in table._repr_html_()
+    assert "<table>" in table._repr_html_() and "<td>elastolab.designs.registry.solid</td>" in table._repr_html_()
     assert str(table).startswith("| method | lines of code | counted |")

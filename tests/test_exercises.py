@@ -7,8 +7,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import elastolab as el
-from elastolab import exercises
-from elastolab.exercises import EXERCISES, check, exercise
+from elastolab.course import EXERCISES, check
+from elastolab.course.exercises import Exercise
+from elastolab.evaluation.analysis import fbc_break_even_mass
 
 
 @pytest.mark.parametrize("key", sorted(EXERCISES))
@@ -50,7 +51,7 @@ def test_fbc_reduction_is_the_published_99_percent_order():
 
 
 def test_break_even_mass_is_where_the_residuals_cross():
-    mass = exercises.fbc_break_even_mass()
+    mass = fbc_break_even_mass()
     ref = el.rest_to_rest(0.55, 0.4)
     fbc, solid = (el.design(name, ref, el.TESTBED) for name in ("fbc", "solid"))
     at = el.TESTBED.with_mass(mass)
@@ -87,34 +88,19 @@ def test_feedback_shows_in_a_notebook():
     assert repr(feedback).startswith("\N{HEAVY CHECK MARK} Right")
 
 
-def test_chapter_exercises_are_found_without_importing_their_module(monkeypatch):
-    import importlib
-
-    imported = []
-    monkeypatch.setattr(exercises, "CHAPTER_MODULES", {"9": "elastolab.tests_fake_chapter"})
-    monkeypatch.setattr(importlib, "import_module", lambda name: imported.append(name))
-    with pytest.raises(ValueError, match="key must be one of"):
-        check("9.1", 1.0)  # the fake module registers nothing
-    assert imported == ["elastolab.tests_fake_chapter"]
+def test_no_answer_yet_gives_no_verdict():
+    assert check("1.1", None) is None
 
 
-@pytest.mark.parametrize("key", sorted(exercises.CHAPTER_MODULES))
-def test_every_chapter_module_registers_its_exercises(key):
-    import importlib
-
-    importlib.import_module(exercises.CHAPTER_MODULES[key])
-    assert any(name.startswith(key + ".") for name in EXERCISES)
+@pytest.mark.parametrize("chapter", ["1", "2", "3", "4", "5"])
+def test_every_chapter_has_exercises(chapter):
+    assert any(name.startswith(chapter + ".") for name in EXERCISES)
 
 
-def test_adding_an_exercise_takes_one_decorated_function(monkeypatch):
-    monkeypatch.setattr(exercises, "EXERCISES", {})
-
-    @exercise("9.1", "the stiffness of the testbed", unit="N/m")
-    def _stiffness():
-        return el.TESTBED.stiffness
-
-    assert exercises.check("9.1", 702.0).correct
-    assert not exercises.check("9.1", 700.0 * 0.9).correct
+def test_an_exercise_is_one_entry_with_a_solver():
+    item = Exercise("9.1", "the stiffness of the testbed", "N/m", solve=lambda: el.TESTBED.stiffness)
+    assert item.check(702.0).correct
+    assert not item.check(700.0 * 0.9).correct
 
 
 @pytest.mark.parametrize(
@@ -128,10 +114,3 @@ def test_adding_an_exercise_takes_one_decorated_function(monkeypatch):
 def test_bad_input_names_the_parameter(key, answer, words):
     with pytest.raises(ValueError, match=words):
         check(key, answer)
-
-
-def test_registering_twice_or_with_negative_tolerance_is_refused():
-    with pytest.raises(ValueError, match="already registered"):
-        exercise("1.1", "again", unit="Hz")
-    with pytest.raises(ValueError, match="rtol must be a finite number >= 0"):
-        exercise("9.9", "anything", unit="1", rtol=-0.1)

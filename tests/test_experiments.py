@@ -7,8 +7,12 @@ import numpy as np
 import pytest
 
 import elastolab as el
-from elastolab import experiments as ex
+from elastolab.evaluation import analysis, comparison
+from elastolab.evaluation import experiments as ex
+from elastolab.presentation import experiment_figures as figures
+from elastolab.presentation.tables import comparison_table
 from elastolab.cli import main
+from elastolab.evaluation.testbed import VIRTUAL_TESTBED
 
 METHODS = ("fbc_damping", "fbc", "solid")
 
@@ -34,7 +38,7 @@ def ideal_mass():
 
 
 def test_grid_and_records(time_runs, mass_runs):
-    assert time_runs.grid == ex.MOTION_TIMES and mass_runs.grid == ex.PLANT_MASSES
+    assert time_runs.grid == el.PAPER.motion_times and mass_runs.grid == el.PAPER.plant_masses
     assert len(time_runs.records) == 3 * 5 * 4 and len(mass_runs.records) == 3 * 6 * 4
     assert {r["design_mass"] for r in mass_runs.records} == {0.281}
     assert {r["duration"] for r in mass_runs.records} == {0.4}
@@ -52,7 +56,7 @@ def test_seeded_experiments_are_reproducible(time_runs):
 
 
 def test_ideal_plant_equals_the_exact_residual(ideal_time, ideal_mass):
-    for T in ex.MOTION_TIMES:
+    for T in el.PAPER.motion_times:
         u = el.design("fbc", el.rest_to_rest(0.55, T), el.TESTBED)
         assert ideal_time.at("fbc", T) == pytest.approx(el.residual_acceleration(u, el.TESTBED))
         assert np.all(ideal_time.at("fbc_damping", T) < 1e-6)  # exact design: nothing left
@@ -78,19 +82,19 @@ def test_light_mass_defeats_the_model_based_designs(mass_runs, ideal_mass):
 
 
 def test_comparison_numbers(time_runs, mass_runs, ideal_time, ideal_mass):
-    numbers = ex.comparison(time_runs, mass_runs, ideal_time, ideal_mass)
+    numbers = comparison.comparison(time_runs, mass_runs, ideal_time, ideal_mass)
     assert numbers["winner_98g"] == numbers["winner_98g_ideal"] == "solid"
     assert numbers["reduction_ideal"]["fbc_damping"] == pytest.approx(1.0, abs=1e-6)
     assert numbers["reduction"]["fbc_damping"] < numbers["reduction_ideal"]["fbc_damping"]
     assert set(numbers["reduction"]) == {"fbc", "fbc_damping"}
-    table = ex.comparison_markdown(numbers)
+    table = comparison_table(numbers).markdown()
     assert table.count("\n") == 6 and "| solid | solid | solid |" in table
     assert "n/a (not available)" in table  # no Double DQN in these results
 
 
 def test_failing_default_method_is_left_out_with_its_reason(monkeypatch):
     def untrained(reference, load):
-        raise ValueError("checkpoint file 'agent.pt' does not exist")
+        raise el.MethodUnavailable("checkpoint file 'agent.pt' does not exist")
 
     monkeypatch.setitem(el.METHODS, "dqn", untrained)
     results = ex.run_experiment("mass", runs=1)
@@ -111,20 +115,20 @@ def test_every_design_is_computed_once_per_motion_time(monkeypatch):
     monkeypatch.setitem(el.METHODS, "dqn", counting)
     assert ex.available_methods() == ("fbc_damping", "fbc", "dqn", "solid")
     ex.run_experiment("time", runs=3, methods=("dqn",))
-    assert sorted(calls) == list(ex.MOTION_TIMES)
+    assert sorted(calls) == list(el.PAPER.motion_times)
     calls.clear()
     ex.run_experiment("mass", runs=3, methods=("dqn",))
     assert calls == [0.4]
 
 
 def test_figures_are_marked_simulated(time_runs):
-    figure = ex.figure_boxes(time_runs)
+    figure = figures.figure_boxes(time_runs)
     visible = [ax for ax in figure.axes if ax.get_visible()]
     assert [ax.get_title() for ax in visible] == ["(a) FBC damping", "(b) FBC", "(d) solid"]
     texts = [t.get_text() for t in figure.texts]
     assert any("simulated" in t and "virtual testbed" in t for t in texts)
     recordings = ex.signals(methods=METHODS)
-    figure = ex.figure_signals(recordings)
+    figure = figures.figure_signals(recordings)
     assert len(figure.axes) == 2 and any("simulated" in t.get_text() for t in figure.texts)
 
 
@@ -189,38 +193,38 @@ def test_fbc_residual_is_the_mismatch_factor_times_solid_without_damping(mass, s
     reference = el.rest_to_rest(0.55, 0.4)
     fbc = el.residual_acceleration(el.design("fbc", reference, believed), plant)
     solid = el.residual_acceleration(reference, plant)
-    assert fbc == pytest.approx(ex.mismatch_factor(plant, believed) * solid, rel=1e-6, abs=1e-9)
+    assert fbc == pytest.approx(analysis.mismatch_factor(plant, believed) * solid, rel=1e-6, abs=1e-9)
 
 
 def test_light_mass_break_even_is_half_the_design_mass():
-    sweep = ex.mass_sweep([0.135, 0.146], methods=("solid", "fbc"))
+    sweep = analysis.mass_sweep([0.135, 0.146], methods=("solid", "fbc"))
     assert sweep["fbc"][0] > sweep["solid"][0] and sweep["fbc"][1] < sweep["solid"][1]
 
 
 @pytest.mark.parametrize("target", [0.85, 0.9, 0.99])
 def test_stiffness_error_for_reduction_is_one_minus_target(target):
-    low, high = ex.stiffness_error_for_reduction(target)
+    low, high = analysis.stiffness_error_for_reduction(target)
     assert high == pytest.approx(1 - target, rel=0.02) and low == pytest.approx(target - 1, rel=0.02)
 
 
 @pytest.mark.parametrize("target", [0.0, 1.0, float("nan")])
 def test_stiffness_error_rejects_bad_targets(target):
     with pytest.raises(ValueError, match="target"):
-        ex.stiffness_error_for_reduction(target)
+        analysis.stiffness_error_for_reduction(target)
 
 
 def test_effect_breakdown_orders_the_effects():
     parts = ex.effect_breakdown("fbc_damping", runs=3)
     assert list(parts) == ["none", *ex.EFFECT_GROUPS, "all"]
     assert parts["none"] < 1e-8 and parts["start jitter"] < 1e-3
-    assert parts["sensor noise"] > 2 * el.testbed.VIRTUAL_TESTBED.noise_object
+    assert parts["sensor noise"] > 2 * VIRTUAL_TESTBED.noise_object
     assert parts["all"] >= max(v for k, v in parts.items() if k != "all") * 0.8
 
 
 def test_chapter_4_exercises_are_registered_and_computed():
-    from elastolab.exercises import check
+    from elastolab.course import check
 
     assert check("4.2", 0.1)
     assert not check("4.2", 10.0)  # percent instead of fraction
     solid = el.residual_acceleration(el.rest_to_rest(0.55, 0.4), el.TESTBED.with_mass(0.15))
-    assert check("4.1", ex.mismatch_factor(el.TESTBED.with_mass(0.15)) * solid)
+    assert check("4.1", analysis.mismatch_factor(el.TESTBED.with_mass(0.15)) * solid)

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import elastolab as el
-from elastolab.cycle_time import shortest_motion_time
-from elastolab.stiffening import InverseSpringProfile, StiffeningLoad, residual_stiffening, simulate_stiffening
+from elastolab.evaluation.analysis import shortest_motion_time
+from elastolab.designs.stiffening import InverseSpringProfile, StiffeningLoad, residual_stiffening, simulate_stiffening
 
 REF = el.rest_to_rest(0.55, 0.4)
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import elastolab as el
-from elastolab.testbed import IDEAL, VIRTUAL_TESTBED, Testbed, servo_step_response
+from elastolab.evaluation.testbed import IDEAL, VIRTUAL_TESTBED, Testbed, servo_step_response
 
 QUIET = VIRTUAL_TESTBED.replace(
     noise_tcp=0.0, noise_object=0.0, stiffness_scatter=0.0, damping_scatter=0.0, start_scatter=0.0

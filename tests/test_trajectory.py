@@ -5,7 +5,7 @@ import pytest
 from scipy.special import betainc
 
 import elastolab as el
-from elastolab.trajectory import rest_to_rest_shape
+from elastolab.model.trajectory import rest_to_rest_shape
 
 
 @pytest.mark.parametrize("degree", [1, 3, 5, 7, 9, 11, 19])

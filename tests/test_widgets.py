@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import elastolab as el
-from elastolab.widgets import CONTROLS, explorer
+from elastolab.presentation.widgets import CONTROLS, explorer
 
 
 def _png(panel) -> bytes:

@@ -1,0 +1,80 @@
+"""``python -m elastolab residual``: the residual acceleration of one design method."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..designs.registry import METHODS, design
+from ..evaluation.metrics import reduction, residual_acceleration
+from ..model.load import ElasticLoad
+from ..model.scenario import PAPER
+from ..model.trajectory import rest_to_rest
+
+__all__ = ["add_residual_parser", "loads_from_args"]
+
+
+def _add_load_options(parser: argparse.ArgumentParser) -> None:
+    defaults = PAPER.load
+    for name, unit, default in (
+        ("mass", "kg", defaults.mass),
+        ("stiffness", "N/m", defaults.stiffness),
+        ("damping", "N s/m", defaults.damping),
+    ):
+        parser.add_argument(f"--{name}", type=float, default=default, help=f"plant {name} in {unit}")
+        parser.add_argument(
+            f"--design-{name}", type=float, default=None,
+            help=f"{name} the design believes, in {unit} (default: the plant's)",
+        )
+
+
+def loads_from_args(args) -> tuple[ElasticLoad, ElasticLoad]:
+    """(plant, design load) from parsed ``--mass``/``--design-mass``-style options."""
+    plant = ElasticLoad(mass=args.mass, stiffness=args.stiffness, damping=args.damping)
+    believed = ElasticLoad(
+        mass=plant.mass if args.design_mass is None else args.design_mass,
+        stiffness=plant.stiffness if args.design_stiffness is None else args.design_stiffness,
+        damping=plant.damping if args.design_damping is None else args.design_damping,
+    )
+    return plant, believed
+
+
+def run_residual(args) -> dict:
+    plant, believed = loads_from_args(args)
+    reference = rest_to_rest(distance=args.distance, duration=args.duration)
+    u = design(args.method, reference, believed)
+    value = residual_acceleration(u, plant=plant, window=args.window)
+    baseline = residual_acceleration(reference, plant=plant, window=args.window)
+    return {
+        "method": args.method,
+        "residual_acceleration": value,
+        "solid_residual_acceleration": baseline,
+        "reduction": reduction(value, baseline),
+        "duration": reference.duration,
+        "distance": args.distance,
+        "window": args.window,
+        "plant": vars(plant),
+        "design_load": vars(believed),
+        "units": {"acceleration": "m/s^2", "time": "s", "length": "m",
+                  "mass": "kg", "stiffness": "N/m", "damping": "N s/m"},
+    }
+
+
+def show_residual(result: dict) -> None:
+    print(
+        f"{result['method']}: residual acceleration {result['residual_acceleration']:.4g} m/s^2 "
+        f"over {result['window']:g} s after arrival "
+        f"(solid: {result['solid_residual_acceleration']:.4g} m/s^2, "
+        f"reduction {100 * result['reduction']:.1f} %)"
+    )
+
+
+def add_residual_parser(commands) -> None:
+    """Register ``python -m elastolab residual`` on the CLI's subcommands."""
+    p = commands.add_parser("residual", help="residual acceleration of one design method")
+    p.add_argument("--method", default="fbc_damping", help=f"one of {', '.join(METHODS)}")
+    p.add_argument("--duration", type=float, default=PAPER.duration, help="motion time T in s")
+    p.add_argument("--distance", type=float, default=PAPER.distance, help="travel in m")
+    p.add_argument("--window", type=float, default=PAPER.window, help="window after arrival in s")
+    _add_load_options(p)
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=run_residual, show=show_residual)
