@@ -144,39 +144,64 @@ def test_bad_experiment_arguments(kwargs, match):
 
 
 def test_compare_cli_writes_figures_and_runs(tmp_path, capsys):
-    assert main(["compare", "--experiment", "mass", "--runs", "2", "--out", str(tmp_path)]) == 0
+    out = tmp_path / "out"
+    assert main(["compare", "--experiment", "mass", "--runs", "2", "--out", str(out)]) == 0
     assert "virtual testbed" in capsys.readouterr().out
+    assert [p.name for p in tmp_path.iterdir()] == ["out"]  # no temporary folder left behind
     for name in ("fig5_mass.png", "fig5_mass.svg", "runs_mass.csv", "runs_mass.json"):
-        assert (tmp_path / name).stat().st_size > 0
-    assert (tmp_path / "fig5_mass.png").read_bytes().startswith(b"\x89PNG")
-    assert "simulated" in (tmp_path / "fig5_mass.svg").read_text()
-    with open(tmp_path / "runs_mass.csv") as handle:
+        assert (out / name).stat().st_size > 0
+    assert (out / "fig5_mass.png").read_bytes().startswith(b"\x89PNG")
+    assert "simulated" in (out / "fig5_mass.svg").read_text()
+    with open(out / "runs_mass.csv") as handle:
         rows = list(csv.DictReader(handle))
     methods = {row["method"] for row in rows}
     assert {"solid", "fbc", "fbc_damping"} <= methods
     assert len(rows) == len(methods) * 6 * 2
-    saved = json.loads((tmp_path / "runs_mass.json").read_text())
+    saved = json.loads((out / "runs_mass.json").read_text())
     assert saved["records"][0]["residual"] == pytest.approx(float(rows[0]["residual"]))
 
 
 def test_compare_cli_ideal_time(tmp_path, capsys):
     assert main(["compare", "--experiment", "time", "--runs", "1", "--ideal", "--out",
-                 str(tmp_path), "--json"]) == 0
+                 str(tmp_path / "out"), "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
-    assert summary["ideal"] and (tmp_path / "fig4_motion_time_ideal.svg").exists()
-    assert (tmp_path / "fig3_signals_ideal.png").exists()
+    assert summary["ideal"] and (tmp_path / "out" / "fig4_motion_time_ideal.svg").exists()
+    assert (tmp_path / "out" / "fig3_signals_ideal.png").exists()
+
+
+def test_compare_cli_refuses_an_existing_output_before_any_work(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(ex, "run_experiment", lambda *a, **k: pytest.fail("work started"))
+    (tmp_path / "old").mkdir()
+    assert main(["compare", "--out", str(tmp_path / "old")]) == 2
+    assert "--out must not exist yet (pass --force" in capsys.readouterr().err
+    assert main(["compare", "--out", ""]) == 2
+    assert "--out must name an output folder" in capsys.readouterr().err
+    assert main(["compare", "--out", str(tmp_path / "missing" / "out")]) == 2
+    assert "--out must be inside an existing folder" in capsys.readouterr().err
+    assert main(["compare", "--seed", "-1", "--out", str(tmp_path / "new")]) == 2
+    assert not (tmp_path / "new").exists()
+
+
+def test_compare_cli_force_replaces_the_output_when_complete(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "stale.txt").write_text("old")
+    assert main(["compare", "--experiment", "time", "--runs", "1", "--ideal", "--methods",
+                 "solid,fbc", "--out", str(out), "--force"]) == 0
+    assert not (out / "stale.txt").exists() and (out / "runs_time_ideal.csv").exists()
 
 
 @pytest.mark.parametrize(
     "argv, match",
-    [(["--runs", "0"], "runs must be an integer >= 1"),
-     (["--seed", "-3"], "seed must be an integer >= 0"),
+    [(["--runs", "0"], "--runs must be an integer >= 1"),
+     (["--seed", "-3"], "--seed must be an integer >= 0"),
+     (["--methods", "solid,warp"], "--methods must be one of"),
      (["--experiment", "speed"], "invalid choice"),
      (["--runs", "nan"], "invalid int value")],
 )
 def test_compare_cli_bad_input_one_line_exit_2(argv, match, capsys, tmp_path):
     try:
-        code = main(["compare", "--out", str(tmp_path), *argv])
+        code = main(["compare", "--out", str(tmp_path / "out"), *argv])
     except SystemExit as stop:  # argparse's own errors
         code = stop.code
     assert code == 2

@@ -2,7 +2,8 @@
 
 Commands: ``residual`` (one design's residual acceleration), ``compare`` (the
 paper's experiments), ``train`` (a Double DQN agent).  Errors in the
-arguments print one line on stderr and exit with code 2.
+arguments print one line on stderr naming the option and exit with code 2;
+Ctrl-C exits with code 130 without a traceback.
 """
 
 from __future__ import annotations
@@ -42,6 +43,9 @@ def main(argv=None) -> int:
     except ValueError as error:
         print(f"{parser.prog} {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:  # Ctrl-C: no traceback; a command that keeps partial work says where
+        print(f"{parser.prog} {args.command}: interrupted", file=sys.stderr)
+        return 130
     if getattr(args, "json", False):
         print(json.dumps(result, indent=2))
     elif result is not None:

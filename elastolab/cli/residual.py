@@ -9,6 +9,7 @@ from ..evaluation.metrics import reduction, residual_acceleration
 from ..model.load import ElasticLoad
 from ..model.scenario import PAPER
 from ..model.trajectory import rest_to_rest
+from .options import options
 
 __all__ = ["add_residual_parser", "loads_from_args"]
 
@@ -27,22 +28,28 @@ def _add_load_options(parser: argparse.ArgumentParser) -> None:
         )
 
 
+_LOAD_FIELDS = ("mass", "stiffness", "damping")
+
+
 def loads_from_args(args) -> tuple[ElasticLoad, ElasticLoad]:
     """(plant, design load) from parsed ``--mass``/``--design-mass``-style options."""
-    plant = ElasticLoad(mass=args.mass, stiffness=args.stiffness, damping=args.damping)
-    believed = ElasticLoad(
-        mass=plant.mass if args.design_mass is None else args.design_mass,
-        stiffness=plant.stiffness if args.design_stiffness is None else args.design_stiffness,
-        damping=plant.damping if args.design_damping is None else args.design_damping,
-    )
+    with options({name: f"--{name}" for name in _LOAD_FIELDS}):
+        plant = ElasticLoad(mass=args.mass, stiffness=args.stiffness, damping=args.damping)
+    believed = {name: getattr(args, f"design_{name}") for name in _LOAD_FIELDS}
+    with options({name: f"--design-{name}" for name in _LOAD_FIELDS}):
+        believed = ElasticLoad(**{name: getattr(plant, name) if value is None else value
+                                  for name, value in believed.items()})
     return plant, believed
 
 
 def run_residual(args) -> dict:
     plant, believed = loads_from_args(args)
-    reference = rest_to_rest(distance=args.distance, duration=args.duration)
-    u = design(args.method, reference, believed)
-    value = residual_acceleration(u, plant=plant, window=args.window)
+    with options({"distance": "--distance", "duration": "--duration"}):
+        reference = rest_to_rest(distance=args.distance, duration=args.duration)
+    with options({"method": "--method"}):
+        u = design(args.method, reference, believed)
+    with options({"window": "--window"}):
+        value = residual_acceleration(u, plant=plant, window=args.window)
     baseline = residual_acceleration(reference, plant=plant, window=args.window)
     return {
         "method": args.method,

@@ -152,7 +152,8 @@ def _designs(methods, durations):
 
 
 def run_experiment(experiment: str, runs: int = PAPER.runs, ideal: bool = False,
-                   testbed: Testbed = VIRTUAL_TESTBED, methods=None, seed: int = 0) -> Results:
+                   testbed: Testbed = VIRTUAL_TESTBED, methods=None, seed: int = 0,
+                   progress=None) -> Results:
     """Run the motion-time ("time", Fig. 4) or mass ("mass", Fig. 5) experiment.
 
     Parameters
@@ -168,6 +169,8 @@ def run_experiment(experiment: str, runs: int = PAPER.runs, ideal: bool = False,
         Default: the paper's four methods that are registered.
     seed : int, optional
         Base seed; every run derives its own from it.
+    progress : callable, optional
+        Called with 1 after every testbed run (e.g. a tqdm bar's ``update``).
 
     Examples
     --------
@@ -202,6 +205,8 @@ def run_experiment(experiment: str, runs: int = PAPER.runs, ideal: bool = False,
                 else:
                     run_seed = _seed(seed, experiment, i, method, run)
                     measured = testbed.run(designs[method, duration], plant, seed=run_seed)
+                    if progress is not None:
+                        progress(1)
                     row.update(seed="-".join(map(str, run_seed)), residual=measured.residual,
                                stiffness=measured.load.stiffness, damping=measured.load.damping,
                                start_offset=measured.start - testbed.pre_trigger)
