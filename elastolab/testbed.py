@@ -129,12 +129,16 @@ def _linear_system(load: ElasticLoad, servo_frequency, servo_damping_ratio):
     return A, B, C, D
 
 
-def _pieces(u: Trajectory, start: float, t_end: float):
-    """(start time, length, coefficients) of each constant or polynomial piece of u shifted to ``start``."""
+def _pieces(u: Trajectory, start: float):
+    """(start time, length, coefficients) of each constant or polynomial piece of u shifted to ``start``.
+
+    The last piece holds the goal from the arrival on and never ends: its
+    length (1 s) only normalises its local time, samples beyond it are valid.
+    """
     b = u.breakpoints + start
     pieces = [(0.0, b[0], np.array([u.start]))] if b[0] > 0.0 else []
     pieces += [(b[k], b[k + 1] - b[k], u.coefficients[k]) for k in range(len(b) - 1)]
-    pieces.append((b[-1], max(t_end - b[-1], 1.0), np.array([u.goal])))
+    pieces.append((b[-1], 1.0, np.array([u.goal])))
     return pieces
 
 
@@ -153,14 +157,19 @@ def _solve(A, B, C, D, u: Trajectory, start: float, t: np.ndarray) -> np.ndarray
         )
     V_inv = np.linalg.inv(V)
     x = -np.linalg.solve(A, B) * u.start  # at rest in equilibrium with u_c = start
+    pieces = _pieces(u, start)
+    # Every sample (t >= 0, the first piece starts at or before 0) belongs to exactly one
+    # piece, the last one starting at or before it (right-continuous, as Trajectory): no end
+    # test in floating point can drop a sample.
+    owner = np.clip(np.searchsorted([p[0] for p in pieces], t, side="right") - 1, 0, len(pieces) - 1)
     out = np.empty((C.shape[0], t.size))
-    for t0, h, g in _pieces(u, start, float(t[-1])):
+    for index, (t0, h, g) in enumerate(pieces):
         n = g.size - 1
         P = np.zeros((n + 1, A.shape[0]))
         for k in range(n, -1, -1):  # (k+1) P_{k+1} = hA P_k + hB g_k
             rhs = ((k + 1) * P[k + 1] if k < n else 0.0) - h * B * g[k]
             P[k] = np.linalg.solve(h * A, rhs)
-        sel = (t >= t0) & (t < t0 + h) if t0 + h < t[-1] else t >= t0
+        sel = owner == index
         s = np.append((t[sel] - t0) / h, 1.0)  # the samples, then the piece's end
         modes = np.exp(np.outer(h * eigenvalues, s)) * (V_inv @ (x - P[0]))[:, None]
         states = np.real(V @ modes) + _horner(P.T[:, None, :], s[None, :])

@@ -145,3 +145,45 @@ def test_run_needs_a_trajectory_and_a_load():
         VIRTUAL_TESTBED.run([0.0, 1.0])
     with pytest.raises(ValueError, match="plant must be an ElasticLoad"):
         VIRTUAL_TESTBED.run(el.rest_to_rest(0.55, 0.4), plant=0.281)
+
+
+def _poisoned(original):
+    """np.empty / np.empty_like whose floating-point arrays start as NaN (not stale memory)."""
+
+    def allocate(*args, **kwargs):
+        out = original(*args, **kwargs)
+        if np.issubdtype(out.dtype, np.inexact):
+            out.fill(np.nan)
+        return out
+
+    return allocate
+
+
+@pytest.fixture
+def nan_memory(monkeypatch):
+    """Every uninitialised float array is NaN: a sample that is never computed shows up."""
+    monkeypatch.setattr(np, "empty", _poisoned(np.empty))
+    monkeypatch.setattr(np, "empty_like", _poisoned(np.empty_like))
+
+
+@pytest.mark.parametrize("experiment", ["time", "mass"])
+def test_every_residual_of_the_experiments_is_computed(nan_memory, experiment):
+    """Issue 10: the final hold piece used to end a rounding error before the last sample,
+    which was then never written (22 of 440 residuals of ``compare`` were stale memory)."""
+    from elastolab import experiments
+
+    assert np.isnan(np.empty(3)).all()  # the poison is in place
+    results = experiments.run_experiment(experiment, runs=2, seed=0)
+    residuals = np.array([row["residual"] for row in results.records])
+    assert residuals.size == 2 * len(results.grid) * len(results.methods)
+    assert np.all(np.isfinite(residuals))
+
+
+@pytest.mark.parametrize("duration", [0.4, 0.45, 0.5, 0.55, 0.6, 0.7, 0.8, 1.0 / 3.0])
+@pytest.mark.parametrize("rate", [1000.0, 997.0, 300.0])
+def test_every_sample_of_a_run_is_computed(nan_memory, duration, rate):
+    bed = VIRTUAL_TESTBED.replace(sample_rate=rate, pre_trigger=0.05 + 1e-3 / 7)
+    run = bed.run(el.design("fbc", el.rest_to_rest(0.55, duration), el.TESTBED), seed=1)
+    for signal in (run.sensor_object, run.sensor_tcp, run.tcp_position, run.object_position):
+        assert np.all(np.isfinite(signal))
+    assert run.t[-1] >= run.arrival + run.window - 1.0 / rate
