@@ -25,14 +25,30 @@ METHOD_COLORS = {
     "fbc": "#e69f00",
     "fbc_damping": "#0072b2",
     "dqn": "#cc3399",
+    "zv": "#00a5a5",
+    "zv_equal_time": "#006666",
+    "zvd": "#8c510a",
+    "zvd_equal_time": "#c49a6c",
+    "ei": "#b8a000",
+    "ei_equal_time": "#7a6a00",
+    "fbc_robust": "#332288",
 }
-"""Colour-blind-safe colour of each method (Okabe-Ito hues)."""
+"""Colour of each method: Okabe-Ito hues for the paper's four; each input shaper a hue of its
+own, its equal-time variant a darker or lighter shade of it.  The 3D scenes
+(:data:`elastolab.delta.METHOD_COLORS`) use the same colours for the shapers."""
 
 METHOD_LABELS = {
     "solid": "solid",
     "fbc": "FBC",
     "fbc_damping": "FBC damping",
     "dqn": "Double DQN",
+    "zv": "ZV",
+    "zvd": "ZVD",
+    "ei": "EI",
+    "zv_equal_time": "ZV, ends at T",
+    "zvd_equal_time": "ZVD, ends at T",
+    "ei_equal_time": "EI, ends at T",
+    "fbc_robust": "FBC robust",
 }
 """The paper's names of the methods (section 4.2)."""
 

@@ -12,6 +12,8 @@ from typing import Callable, Dict
 from . import _validation as check
 from .flatness import fbc, fbc_damping
 from .load import ElasticLoad
+from .robust_flatness import fbc_robust
+from .shaping import ei, ei_equal_time, zv, zv_equal_time, zvd, zvd_equal_time
 from .trajectory import Trajectory
 
 __all__ = ["METHODS", "design", "solid", "dqn"]
@@ -34,6 +36,13 @@ METHODS: Dict[str, Callable[[Trajectory, ElasticLoad], Trajectory]] = {
     "fbc": fbc,
     "fbc_damping": fbc_damping,
     "dqn": dqn,
+    "zv": zv,
+    "zvd": zvd,
+    "ei": ei,
+    "zv_equal_time": zv_equal_time,
+    "zvd_equal_time": zvd_equal_time,
+    "ei_equal_time": ei_equal_time,
+    "fbc_robust": fbc_robust,
 }
 """Registry of design methods by the names the course and the CLI use."""
 
@@ -43,8 +52,12 @@ def design(method: str, reference: Trajectory, load: ElasticLoad) -> Trajectory:
 
     Parameters
     ----------
-    method : {"solid", "fbc", "fbc_damping", "dqn"}
-        A name in :data:`METHODS`.
+    method : str
+        A name in :data:`METHODS`: "solid", "fbc", "fbc_damping", "dqn", the
+        input shapers "zv", "zvd", "ei" (the move arrives the shaper's length
+        after T) and their "*_equal_time" variants (the move ends at T), see
+        :mod:`elastolab.shaping`, and "fbc_robust" (flatness with a double
+        zero at the design frequency, :mod:`elastolab.robust_flatness`).
     reference : Trajectory
         The rest-to-rest reference y_ref(t) for the object.
     load : ElasticLoad

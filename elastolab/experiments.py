@@ -239,7 +239,7 @@ def signals(testbed: Testbed = VIRTUAL_TESTBED, methods=None, duration: float = 
 def _letter(method: str, methods) -> str:
     """The paper's panel letter of ``method`` (a FBC damping, b FBC, c Double DQN, d solid)."""
     order = PAPER_METHODS + tuple(m for m in methods if m not in PAPER_METHODS)
-    return "abcdefghij"[order.index(method)]
+    return "abcdefghijklmnopqrstuvwxyz"[order.index(method)]
 
 
 def _simulated_note(ideal: bool, runs=None) -> str:
@@ -503,14 +503,22 @@ def comparison_table(numbers: dict) -> Table:
 
 
 def compare(experiment: str = "all", runs: int = 10, ideal: bool = False, out="compare-output",
-            seed: int = 0) -> dict:
+            seed: int = 0, methods=None) -> dict:
     """Regenerate figures (PNG, SVG) and per-run CSV/JSON of the experiment(s) in ``out``.
 
     ``experiment="all"`` runs both grids, Fig. 3 and the comparison table
-    (which needs testbed and ideal results of both grids).
+    (which needs testbed and ideal results of both grids, and the paper's
+    "fbc", "fbc_damping" and "solid" among ``methods``).  ``methods``: names
+    in :data:`~elastolab.design.METHODS` (default: the paper's four that are
+    registered), e.g. ``PAPER_METHODS + ("zv_equal_time", "zvd_equal_time")``.
     """
     check.choice("experiment", experiment, EXPERIMENTS + ("all",))
     runs = check.integer_at_least("runs", runs, 1)
+    if methods is not None:
+        methods = _method_list(methods)
+        if experiment == "all" and not {"fbc", "fbc_damping", "solid"} <= set(methods):
+            raise ValueError(f"methods must include 'fbc', 'fbc_damping' and 'solid' for the "
+                             f"comparison table (experiment='all'); got {list(methods)}")
     began = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
@@ -519,14 +527,16 @@ def compare(experiment: str = "all", runs: int = 10, ideal: bool = False, out="c
     written, results = [], {}
     for name in wanted:
         for as_ideal in (False, True) if experiment == "all" else (ideal,):  # the table needs both
-            results[name, as_ideal] = run_experiment(name, runs=runs, ideal=as_ideal, seed=seed)
+            results[name, as_ideal] = run_experiment(name, runs=runs, ideal=as_ideal, seed=seed,
+                                                     methods=methods)
             written += results[name, as_ideal].write(out)
         shown = results[name, ideal]
         stem = "fig4_motion_time" if name == "time" else "fig5_mass"
         written += _save(figure_boxes(shown), out / f"{stem}{suffix}")
     if experiment in ("all", "time"):
         bed = IDEAL if ideal else VIRTUAL_TESTBED
-        written += _save(figure_signals(signals(bed, seed=seed), ideal=ideal), out / f"fig3_signals{suffix}")
+        recordings = signals(bed, methods=methods, seed=seed)
+        written += _save(figure_signals(recordings, ideal=ideal), out / f"fig3_signals{suffix}")
     summary = {"experiment": experiment, "runs": runs, "ideal": ideal, "out": str(out),
                "unavailable": {m: why for r in results.values() for m, why in r.unavailable.items()}}
     if experiment == "all":
@@ -548,8 +558,26 @@ def _save(figure, stem: Path) -> list:
     return paths
 
 
+def _method_list(methods) -> tuple:
+    """``methods`` as a tuple of registered names (a comma-separated string allowed)."""
+    if isinstance(methods, str):
+        methods = [m.strip() for m in methods.split(",") if m.strip()]
+    methods = tuple(methods)
+    if not methods:
+        raise ValueError("methods must name at least one design method; got none")
+    for method in methods:
+        check.choice("method", method, METHODS)
+    return methods
+
+
 def _run_compare(args) -> dict:
-    return compare(args.experiment, args.runs, args.ideal, args.out, args.seed)
+    methods = None
+    if args.methods is not None:
+        try:
+            methods = _method_list(args.methods)
+        except ValueError as error:
+            raise ValueError(f"--methods: {error}") from None
+    return compare(args.experiment, args.runs, args.ideal, args.out, args.seed, methods=methods)
 
 
 def _show_compare(summary: dict) -> None:
@@ -571,6 +599,9 @@ def add_compare_parser(commands) -> None:
     p.add_argument("--ideal", action="store_true", help="the ideal plant instead of the testbed")
     p.add_argument("--out", default="compare-output", help="output directory")
     p.add_argument("--seed", type=int, default=0, help="base seed of the runs (>= 0)")
+    p.add_argument("--methods", default=None,
+                   help="comma-separated design methods (default: the paper's four), e.g. "
+                        "fbc_damping,fbc,solid,zv_equal_time")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(run=_run_compare, show=_show_compare)
 

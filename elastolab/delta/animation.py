@@ -43,10 +43,15 @@ from .scene import LoadDrawing, add_robot, pose_robot, robot_poses, set_camera
 
 __all__ = ["Move", "MoveScene", "animate_moves", "show_move", "compare_moves", "set_viewer", "METHOD_COLORS"]
 
-METHOD_COLORS = {"solid": 0xD9534F, "fbc": 0xF0AD4E, "fbc_damping": 0x3FA34D, "dqn": 0x8E6CC7}
-"""Colour of the mass for each method (others get grey)."""
+METHOD_COLORS = {"solid": 0xD9534F, "fbc": 0xF0AD4E, "fbc_damping": 0x3FA34D, "dqn": 0x8E6CC7,
+                 "zv": 0x00A5A5, "zv_equal_time": 0x006666, "zvd": 0x8C510A, "zvd_equal_time": 0xC49A6C,
+                 "ei": 0xB8A000, "ei_equal_time": 0x7A6A00, "fbc_robust": 0x332288}
+"""Colour of the mass for each method (others get grey); the methods added with the shapers
+carry the same colours as in the 2D figures (:data:`elastolab._plotstyle.METHOD_COLORS`)."""
 
-_COLOR_NAMES = {0xD9534F: "red", 0xF0AD4E: "orange", 0x3FA34D: "green", 0x8E6CC7: "purple", 0x777777: "grey"}
+_COLOR_NAMES = {0xD9534F: "red", 0xF0AD4E: "orange", 0x3FA34D: "green", 0x8E6CC7: "purple", 0x777777: "grey",
+                0x00A5A5: "teal", 0x006666: "dark teal", 0x8C510A: "brown", 0xC49A6C: "tan",
+                0xB8A000: "gold", 0x7A6A00: "olive", 0x332288: "indigo"}
 _ROBOT_RATE = 60.0  # Hz: keyframes of the arms (linear interpolation in between)
 _SPRING_KEYS_PER_PERIOD = 16
 _SPACING = 1.7  # m between robots side by side
