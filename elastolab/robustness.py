@@ -1,0 +1,275 @@
+"""Robustness: what each design leaves when the plant's frequency is not the designed one.
+
+Sensitivity curves put the plant's natural frequency w_p off the design's w_d
+by a relative *frequency error* e = w_p / w_d - 1 (-30 % ... +30 %) and
+record each design's residual.  The plant's **stiffness** is varied,
+c_p = (1 + e)^2 c_d, with mass and damping coefficient kept: the mass is the
+one quantity that is weighed (paper sec. 4.1), so an identification error
+sits in c; a stiffness change keeps the decay rate d / (2 m) and the moving
+mass, so the curve isolates the frequency.  (The mass experiment, Fig. 5's
+grid, is :func:`elastolab.experiments.run_experiment` with ``"mass"``;
+:data:`SHAPER_METHODS` adds the shapers to it.)
+
+Two closed forms explain the curves, both relative to solid on the same plant:
+
+* FBC: |1 - w_p^2 / w_d^2| = |1 - (1 + e)^2|
+  (:func:`elastolab.experiments.mismatch_factor`), exact without damping;
+* a shaper: its residual vibration V(w_p) (:func:`elastolab.shaping.residual_vibration`),
+  exact for the residual *amplitude* (:func:`residual_amplitude`) of the
+  non-equal-time designs; the equal-time ones shorten the reference, whose
+  own residual then differs from solid's.
+
+Residuals at the design point sit at the round-off floor
+(:func:`numerical_floor`); :class:`Sensitivity` flags them.
+
+Examples
+--------
+>>> curves = sensitivity(("solid", "zvd"), errors=[-0.1, 0.0, 0.1])
+>>> bool(curves.residual["zvd"][0] < 0.05 * curves.residual["solid"][0])
+True
+>>> bool(curves.at_floor["zvd"][1])
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _plotstyle as style
+from . import _validation as check
+from .design import METHODS, design
+from .experiments import PAPER_METHODS, mismatch_factor
+from .load import TESTBED, ElasticLoad
+from .metrics import residual_acceleration
+from .shaping import SHAPERS, residual_vibration
+from .simulator import ExactSolution
+from .trajectory import Trajectory, rest_to_rest
+
+__all__ = [
+    "SHAPER_METHODS", "ROBUSTNESS_METHODS", "FREQUENCY_ERRORS", "plant_with_frequency_error",
+    "residual_amplitude", "numerical_floor", "Sensitivity", "sensitivity", "figure_sensitivity",
+]
+
+SHAPER_METHODS = ("zv", "zvd", "ei", "zv_equal_time", "zvd_equal_time", "ei_equal_time")
+"""The input-shaping designs (:mod:`elastolab.shaping`)."""
+
+ROBUSTNESS_METHODS = ("solid", "fbc", "fbc_damping", "zv", "zvd", "ei", "dqn")
+"""The methods of the sensitivity figure by default."""
+
+FREQUENCY_ERRORS = np.round(np.linspace(-0.3, 0.3, 61), 10)
+"""Relative frequency errors w_p / w_d - 1 of the sensitivity curves (1 % steps)."""
+
+_EPS = np.finfo(float).eps
+
+
+def plant_with_frequency_error(error: float, design_load: ElasticLoad = TESTBED) -> ElasticLoad:
+    """The plant whose natural frequency is (1 + ``error``) times ``design_load``'s.
+
+    Its stiffness is (1 + error)^2 c; mass and damping coefficient are kept.
+
+    Examples
+    --------
+    >>> plant = plant_with_frequency_error(0.1)
+    >>> round(plant.natural_frequency / TESTBED.natural_frequency, 12), plant.mass
+    (1.1, 0.281)
+    """
+    error = check.finite("error", error)
+    if not -1.0 < error:
+        raise ValueError(f"error must be a relative frequency error > -1; got {error}")
+    return ElasticLoad(design_load.mass, design_load.stiffness * (1.0 + error) ** 2, design_load.damping)
+
+
+def residual_amplitude(u, plant) -> np.ndarray:
+    """Amplitude of the object's free swing in m/s^2 at the arrival T of ``u`` (exact).
+
+    After arrival the deflection z = y - u_goal obeys z'' + 2 sigma z' + w^2 z = 0,
+    z = Re(Z exp((-sigma + i w_d) tau)); its acceleration has the envelope
+    w^2 |Z| exp(-sigma tau).  This returns w^2 |Z| from the exact state at T:
+    for an undamped plant it is the residual acceleration itself, with damping
+    the first peak after T is slightly lower.  Unlike the windowed maximum it
+    scales exactly with a shaper's V.
+
+    Examples
+    --------
+    >>> undamped = ElasticLoad(damping=0.0)
+    >>> ref = rest_to_rest(0.55, 0.4)
+    >>> bool(abs(residual_amplitude(ref, undamped) - residual_acceleration(ref, undamped)) < 1e-9)
+    True
+    """
+    solution = ExactSolution(u, plant)
+    state = solution(solution.duration[:, None])
+    z = state.position[..., 0] - solution.goal
+    dz = state.velocity[..., 0]
+    sigma, wd = -solution.sigma, solution.omega
+    if not np.all(solution.under):
+        raise ValueError("plant must be under-damped (damping ratio < 1) to have a swing amplitude")
+    amplitude = solution.a0 * np.abs(z - 1j * (dz + sigma * z) / wd)
+    return amplitude if solution.batched else float(amplitude[0])
+
+
+def numerical_floor(u: Trajectory, plant: ElasticLoad) -> float:
+    """Round-off floor of a residual of ``u`` on ``plant`` in m/s^2.
+
+    A piece's polynomial, evaluated in floating point, is off by up to about
+    eps * sum_j |c_j| (in m); the swing this leaves is w^2 times that.  A
+    factor 8 covers the simulator's few further operations.  Residuals below
+    this are round-off, not results.
+
+    Examples
+    --------
+    >>> 1e-10 < numerical_floor(rest_to_rest(0.55, 0.4), TESTBED) < 1e-8
+    True
+    """
+    scale = float(np.max(np.abs(u.coefficients).sum(axis=1)))
+    return float(8.0 * _EPS * plant.natural_frequency**2 * scale)
+
+
+@dataclass
+class Sensitivity:
+    """Residuals of several designs against the plant's frequency error.
+
+    Attributes
+    ----------
+    errors : ndarray
+        Frequency errors e = w_p / w_d - 1.
+    design_load : ElasticLoad
+    reference : Trajectory
+    residual : dict of str to ndarray
+        max |y''| over ``window`` s after each design's own arrival, m/s^2.
+    amplitude : dict of str to ndarray
+        :func:`residual_amplitude` at arrival, m/s^2.
+    floor : dict of str to ndarray
+        :func:`numerical_floor` of each design on each plant, m/s^2.
+    unavailable : dict of str to str
+        Methods left out because their design failed, with the reason.
+    """
+
+    errors: np.ndarray
+    design_load: ElasticLoad
+    reference: Trajectory
+    window: float
+    residual: dict = field(default_factory=dict)
+    amplitude: dict = field(default_factory=dict)
+    floor: dict = field(default_factory=dict)
+    unavailable: dict = field(default_factory=dict)
+
+    @property
+    def methods(self) -> tuple:
+        return tuple(self.residual)
+
+    @property
+    def at_floor(self) -> dict:
+        """{method: bool array}: residuals at or below the round-off floor (not results)."""
+        return {m: self.residual[m] <= self.floor[m] for m in self.residual}
+
+    def relative(self, method: str) -> np.ndarray:
+        """``method``'s residual over solid's on the same plant."""
+        check.choice("method", method, self.methods)
+        if "solid" not in self.residual:
+            raise ValueError("relative residuals need 'solid' among the methods")
+        return self.residual[method] / self.residual["solid"]
+
+    def theory(self, method: str) -> np.ndarray | None:
+        """The closed form of ``method``'s residual relative to solid, or None.
+
+        FBC: |1 - (1 + e)^2|; the (non-equal-time) shapers: V(w_p) on each plant.
+        """
+        plants = [plant_with_frequency_error(e, self.design_load) for e in self.errors]
+        if method == "fbc":
+            return np.array([mismatch_factor(p, self.design_load) for p in plants])
+        if method in SHAPERS:
+            shaper = SHAPERS[method](self.design_load)
+            return np.array([shaper.vibration(p) for p in plants])
+        return None
+
+    def band(self, method: str, tolerance: float) -> tuple:
+        """(lowest, highest) frequency error of the grid's run around 0 where ``method``'s
+        residual stays <= ``tolerance`` (m/s^2); None if it is above even at e = 0."""
+        tolerance = check.positive("tolerance", tolerance, "m/s^2")
+        inside = self.residual[method] <= tolerance
+        centre = int(np.argmin(np.abs(self.errors)))
+        if not inside[centre]:
+            return None
+        lo = hi = centre
+        while lo > 0 and inside[lo - 1]:
+            lo -= 1
+        while hi < inside.size - 1 and inside[hi + 1]:
+            hi += 1
+        return float(self.errors[lo]), float(self.errors[hi])
+
+
+def sensitivity(methods=ROBUSTNESS_METHODS, errors=FREQUENCY_ERRORS, reference: Trajectory | None = None,
+                design_load: ElasticLoad = TESTBED, window: float = 1.0) -> Sensitivity:
+    """Residual of each of ``methods`` against the plant's frequency error.
+
+    Parameters
+    ----------
+    methods : sequence of str
+        Names in :data:`~elastolab.design.METHODS`; a method whose design
+        fails (e.g. "dqn" without torch or a trained agent) is left out and
+        named in ``unavailable``.
+    errors : array_like
+        Frequency errors e = w_p / w_d - 1, each > -1.
+    reference : Trajectory, optional
+        Default: the paper's move, 0.55 m in T = 0.4 s.
+    design_load : ElasticLoad
+        What every design believes (default the testbed's 281 g load).
+    window : float
+        Residual window after each design's arrival, s.
+    """
+    if isinstance(methods, str) or len(methods) == 0:
+        raise ValueError(f"methods must be a non-empty sequence of names in {list(METHODS)}; got {methods!r}")
+    for method in methods:
+        check.choice("method", method, METHODS)
+    errors = np.atleast_1d(np.asarray(errors, dtype=float))
+    reference = rest_to_rest(0.55, 0.4) if reference is None else reference
+    plants = [plant_with_frequency_error(e, design_load) for e in errors]
+    result = Sensitivity(errors, design_load, reference, check.positive("window", window, "s"))
+    for method in methods:
+        try:
+            u = design(method, reference, design_load)
+        except (ValueError, ImportError) as error:  # e.g. no trained agent, or torch missing
+            result.unavailable[method] = f"{type(error).__name__}: {error}"
+            continue
+        result.residual[method] = np.atleast_1d(residual_acceleration([u] * len(plants), plants, window=window))
+        result.amplitude[method] = np.atleast_1d(residual_amplitude([u] * len(plants), plants))
+        result.floor[method] = np.array([numerical_floor(u, p) for p in plants])
+    return result
+
+
+@style.styled
+def figure_sensitivity(curves: Sensitivity):
+    """Residual against frequency error (log scale; values at the round-off floor left out and
+    named), and relative to
+    solid with the closed forms dotted: |1 - (1 + e)^2| for FBC, V(w_p) for the shapers."""
+    figure, (top, bottom) = style.new_figure(6.0, 6.4, layout=None, nrows=2, sharex=True)
+    figure.subplots_adjust(left=0.13, right=0.97, top=0.94, bottom=0.1, hspace=0.12)
+    percent = 100.0 * curves.errors
+    for method in curves.methods:
+        values = np.where(curves.at_floor[method], np.nan, curves.residual[method])
+        dashes = (4, 2) if method.endswith("_equal_time") else ()
+        top.plot(percent, values, color=style.color(method), lw=1.5, dashes=dashes, label=style.label(method))
+        if method != "solid" and "solid" in curves.residual:
+            bottom.plot(percent, np.maximum(curves.relative(method), 1e-12), color=style.color(method),
+                        lw=1.5, dashes=dashes)
+            theory = curves.theory(method)
+            if theory is not None:
+                bottom.plot(percent, np.maximum(theory, 1e-12), color=style.color(method), lw=1.0, ls=":")
+    exact = [style.label(m) for m in curves.methods if curves.at_floor[m].any()]
+    if exact:
+        top.text(0.5, 0.02, "at the round-off floor (not drawn): " + ", ".join(exact), fontsize=7,
+                 transform=top.transAxes, ha="center", va="bottom")
+    top.set(yscale="log", ylim=(1e-3, 2e2), ylabel="residual (m/s²)",
+            title=f"designs for {1e3 * curves.design_load.mass:.0f} g, "
+                  f"T = {curves.reference.duration:g} s; plant stiffness (1 + e)² c")
+    top.legend(fontsize=7, ncols=4, loc="upper center")
+    bottom.axhline(1.0, color=style.INK, lw=0.8)
+    bottom.set(yscale="log", ylim=(1e-4, 3), xlabel="frequency error e = ω_p / ω_d − 1 (%)",
+               ylabel="residual / solid's  (dotted: theory)")
+    if curves.unavailable:
+        top.text(0.01, 0.02, "left out: " + ", ".join(curves.unavailable), transform=top.transAxes,
+                 fontsize=7, va="bottom")
+    style.mark_simulated(figure, "simulated: ideal model, eq. (7)")
+    return figure
