@@ -112,18 +112,29 @@ def residual_amplitude(u, plant) -> np.ndarray:
 def numerical_floor(u: Trajectory, plant: ElasticLoad) -> float:
     """Round-off floor of a residual of ``u`` on ``plant`` in m/s^2.
 
-    A piece's polynomial, evaluated in floating point, is off by up to about
-    eps * sum_j |c_j| (in m); the swing this leaves is w^2 times that.  A
-    factor 8 covers the simulator's few further operations.  Residuals below
-    this are round-off, not results.
+    The simulator writes the flat output on each of the K pieces as a
+    polynomial particular solution P (degree n) plus the free response.
+    Horner's rule evaluates P with an absolute error below
+    2 n eps sum_j |P_j| (the standard forward bound); the errors of K pieces
+    add up in the state, y = (c/m) y_f turns them into metres and the swing
+    multiplies them by w^2:
+
+        floor = 2 n K eps w^2 (c/m) max_k sum_j |P_kj|.
+
+    For gentle pieces P is about u / w^2, and the floor about 2 n K eps
+    sum |u_j| w^2; short, fast pieces (an aggressive equal-time reference)
+    make P, and the floor, larger.  Residuals below it are round-off, not results.
 
     Examples
     --------
     >>> 1e-10 < numerical_floor(rest_to_rest(0.55, 0.4), TESTBED) < 1e-8
     True
     """
-    scale = float(np.max(np.abs(u.coefficients).sum(axis=1)))
-    return float(8.0 * _EPS * plant.natural_frequency**2 * scale)
+    solution = ExactSolution(u, plant)
+    a0 = float(solution.a0[0])
+    pieces, n = solution.p.shape[1], max(1, solution.p.shape[2] - 1)
+    largest = float(np.max(np.abs(solution.p[0]).sum(axis=-1))) * a0
+    return float(2 * n * pieces * _EPS * plant.natural_frequency**2 * largest)
 
 
 @dataclass
