@@ -39,7 +39,8 @@ from ._tables import Table
 from .load import TESTBED, ElasticLoad
 from .trajectory import Trajectory, _derivative_coefficients, _horner
 
-__all__ = ["Testbed", "Measurement", "EFFECTS", "IDEAL", "VIRTUAL_TESTBED", "servo_step_response"]
+__all__ = ["Testbed", "Measurement", "FreeOscillation", "EFFECTS", "IDEAL", "VIRTUAL_TESTBED",
+           "servo_step_response"]
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,48 @@ class Measurement:
     def residual(self) -> float:
         """The paper's figure of merit as measured: max |sensor II| in area II, in m/s^2."""
         return float(np.max(np.abs(self.sensor_object[self.area_ii])))
+
+
+@dataclass(frozen=True)
+class FreeOscillation:
+    """A free-oscillation record (paper sec. 4.1): TCP held, object deflected and released.
+
+    Attributes
+    ----------
+    t : ndarray
+        Sample times in s; the release is at t = 0.
+    acceleration : ndarray
+        Sensor II in m/s^2, noise included.
+    true_acceleration : ndarray
+        The same without noise.
+    mass : float
+        The weighed mass in kg (exact).
+    deflection : float
+        Initial deflection y(0) - u in m.
+    load : ElasticLoad
+        The load of this run, run-to-run scatter included: what identification should find.
+    """
+
+    t: np.ndarray
+    acceleration: np.ndarray
+    true_acceleration: np.ndarray
+    mass: float
+    deflection: float
+    load: ElasticLoad
+
+
+def _free_acceleration(load: ElasticLoad, deflection: float, t: np.ndarray) -> np.ndarray:
+    """y'' of the free oscillator released at rest from y = ``deflection`` (u = 0), closed form.
+
+    y = y0 exp(-sigma t) (cos w_d t + sigma / w_d sin w_d t), so
+    y'' = -(c/m) y - (d/m) y' = -y0 (w^2 / w_d) exp(-sigma t) (w_d cos w_d t - sigma sin w_d t)
+    with y' = -y0 (w^2 / w_d) exp(-sigma t) sin w_d t.
+    """
+    sigma = 0.5 * load.damping / load.mass
+    w2 = load.stiffness / load.mass
+    wd = math.sqrt(w2 - sigma * sigma)
+    decay = np.exp(-sigma * t)
+    return -deflection * (w2 / wd) * decay * (wd * np.cos(wd * t) - sigma * np.sin(wd * t))
 
 
 def _linear_system(load: ElasticLoad, servo_frequency, servo_damping_ratio):
@@ -211,6 +254,10 @@ EFFECTS = {
 """Unit, meaning and Fig. 2 element of every switchable effect of :class:`Testbed`."""
 
 
+MAX_SAMPLES = 10_000_000
+"""Largest number of samples one free-oscillation record may hold."""
+
+
 @dataclass(frozen=True)
 class Testbed:
     """The simulated robot testbed; every effect is a field (0 or None switches it off).
@@ -333,6 +380,40 @@ class Testbed:
             load=load,
             window=self.window,
         )
+
+
+    def free_oscillation(self, plant: ElasticLoad = TESTBED, deflection: float = 0.01,
+                          duration: float = 3.0, seed=0) -> FreeOscillation:
+        """Record a free-oscillation test: the TCP holds still, the object is released from
+        ``deflection`` (m, != 0) and sensor II is sampled for ``duration`` s.
+
+        The run draws its stiffness and damping with the testbed's scatter
+        (``record.load``); sensor II adds its noise (``noise_object``) at
+        ``sample_rate``.  With the TCP at rest the servo lag plays no part.
+
+        Examples
+        --------
+        >>> record = VIRTUAL_TESTBED.free_oscillation(seed=0)
+        >>> record.t.size, float(record.t[1] - record.t[0])
+        (3001, 0.001)
+        """
+        if not isinstance(plant, ElasticLoad):
+            raise ValueError(f"plant must be an ElasticLoad; got {type(plant).__name__}")
+        deflection = check.finite("deflection", deflection, "m")
+        if deflection == 0.0 or abs(deflection) > 0.1:
+            raise ValueError(f"deflection must be a non-zero number within +-0.1 m; got {deflection!r}")
+        duration = check.positive("duration", duration, "s")
+        n = int(math.floor(duration * self.sample_rate + 1e-9)) + 1
+        if n > MAX_SAMPLES:
+            raise ValueError(f"duration * sample_rate must stay below {MAX_SAMPLES} samples; got {n}")
+        rng = np.random.default_rng(seed)
+        load = self.run_load(plant, rng)
+        if load.damping_ratio >= 1.0:
+            raise ValueError(f"plant must be under-damped to oscillate; damping ratio {load.damping_ratio:g}")
+        t = np.arange(n) / self.sample_rate
+        true = _free_acceleration(load, deflection, t)
+        return FreeOscillation(t, true + self.noise_object * rng.standard_normal(n), true, load.mass,
+                               deflection, load)
 
 
 IDEAL = Testbed(
