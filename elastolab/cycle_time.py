@@ -3,46 +3,146 @@
 The paper's conclusion promises "a time saving during object manipulation".
 This module measures it: the shortest motion time T from which on a design
 keeps the residual acceleration below a tolerance, for every slower motion
-too (lucky dips of the solid move, chapter 1, do not count).
+too (lucky dips of the solid move, chapter 1, do not count) -- and, with
+``limits``, keeps the TCP's own peak acceleration and velocity within what the
+robot can do.  Without limits an exact design (FBC damping on the exact
+model) has no shortest time at all: the swing never forbids a faster move.
+
+The limits (:data:`PAPER_MOVE_LIMITS`) are an **assumption**: the Codian
+D4-1100's datasheet values are not available to us, so the limit is what the
+paper shows the robot doing.  Its fastest move (Fig. 4) is the degree-9
+reference over 0.55 m in T = 0.4 s, executed directly by the "solid" method:
+peak TCP acceleration (D / T^2) max|beta''| = 32.2 m/s^2 and peak velocity
+(D / T) beta'(1/2) = 3.38 m/s (:func:`paper_move_limits` computes both).  The
+real robot can likely do more; the limit is the demonstrated envelope, not
+the machine's.  (The shipped Double DQN's profile at 0.4 s peaks 0.5 %
+above it; the robot executed that too.)
+
+A shaped move arrives later than its reference: the table reports the
+arrival (the cycle's motion time) beside the reference's T.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import brentq
 
 from . import _validation as check
+from ._tables import Table
 from .design import design
 from .exercises import exercise
 from .load import TESTBED, ElasticLoad
 from .metrics import residual_acceleration
-from .trajectory import rest_to_rest
+from .robustness import numerical_floor
+from .trajectory import Trajectory, _derivative_coefficients, rest_to_rest
 
-__all__ = ["shortest_motion_time"]
+__all__ = ["TcpLimits", "paper_move_limits", "PAPER_MOVE_LIMITS", "peak", "shortest_motion_time",
+           "cycle_time_table"]
+
+
+@dataclass(frozen=True)
+class TcpLimits:
+    """Largest TCP acceleration (m/s^2) and velocity (m/s) along the path, and where they come from."""
+
+    acceleration: float
+    velocity: float
+    source: str = ""
+
+    def __post_init__(self):
+        object.__setattr__(self, "acceleration", check.positive("acceleration", self.acceleration, "m/s^2"))
+        object.__setattr__(self, "velocity", check.positive("velocity", self.velocity, "m/s"))
+
+
+def peak(u: Trajectory, derivative: int) -> float:
+    """max |u^(derivative)(t)| over the move, exact: at a piece end or a root of the next derivative.
+
+    Examples
+    --------
+    >>> round(peak(rest_to_rest(1.0, 1.0, degree=5), 1), 6)   # 30 s^2 (1 - s)^2 at s = 1/2
+    1.875
+    """
+    derivative = check.integer_at_least("derivative", derivative, 0)
+    best = 0.0
+    for coefficients, h in zip(u.coefficients, u.piece_lengths):
+        poly = _derivative_coefficients(coefficients, derivative)
+        slope = _derivative_coefficients(poly, 1)
+        s = [0.0, 1.0]
+        if np.any(slope != 0.0):
+            roots = np.polynomial.polynomial.polyroots(np.trim_zeros(slope, "b")) if np.any(slope[1:]) else []
+            s += [r.real for r in np.atleast_1d(roots) if abs(r.imag) < 1e-9 and 0.0 < r.real < 1.0]
+        values = np.polynomial.polynomial.polyval(np.array(s), poly) / h**derivative
+        best = max(best, float(np.max(np.abs(values))))
+    return best
+
+
+def paper_move_limits(distance: float = 0.55, duration: float = 0.4, degree: int = 9) -> TcpLimits:
+    """The peak acceleration and velocity of the paper's fastest move, as :class:`TcpLimits`.
+
+    Examples
+    --------
+    >>> limits = paper_move_limits()
+    >>> round(limits.acceleration, 2), round(limits.velocity, 3)
+    (32.22, 3.384)
+    """
+    move = rest_to_rest(distance, duration, degree=degree)
+    return TcpLimits(peak(move, 2), peak(move, 1),
+                     f"assumed: the paper's fastest move ({distance:g} m in {duration:g} s, degree {degree}), "
+                     "which the D4-1100 executed; no datasheet value")
+
+
+PAPER_MOVE_LIMITS = paper_move_limits()
+"""The assumed D4-1100-like TCP limits: 32.2 m/s^2 and 3.38 m/s (see the module docstring)."""
+
+
+def _excess(method, tolerance, design_load, plant, distance, limits):
+    """T -> largest of residual / tolerance and peak / limit, minus 1 (> 0: not allowed)."""
+
+    def excess(durations):
+        durations = np.atleast_1d(durations)
+        designs, failed = [], []
+        for T in durations:
+            try:
+                designs.append(design(method, rest_to_rest(distance, T), design_load))
+                failed.append(False)
+            except ValueError:  # e.g. an equal-time shaper longer than T: not allowed
+                designs.append(rest_to_rest(distance, T))
+                failed.append(True)
+        ratio = np.atleast_1d(residual_acceleration(designs, [plant] * len(designs))) / tolerance
+        if limits is not None:
+            ratio = np.maximum(ratio, [peak(u, 2) / limits.acceleration for u in designs])
+            ratio = np.maximum(ratio, [peak(u, 1) / limits.velocity for u in designs])
+        return np.where(failed, 1.0, ratio - 1.0)
+
+    return excess
 
 
 def shortest_motion_time(method: str, tolerance: float, design_load: ElasticLoad = TESTBED,
                          plant: ElasticLoad = TESTBED, distance: float = 0.55,
-                         slowest: float = 2.0, step: float = 0.005) -> float:
+                         slowest: float = 2.0, step: float = 0.005, limits: TcpLimits | None = None) -> float:
     """Shortest T (s) with residual <= ``tolerance`` (m/s^2) for T and every slower motion up to ``slowest``.
 
-    Residuals are computed on a grid of motion times ``step`` apart; the
-    crossing into the tolerance band is refined with Brent's method.
+    With ``limits`` (e.g. :data:`PAPER_MOVE_LIMITS`) the design's peak TCP
+    acceleration and velocity must also stay within them.  T is the
+    reference's motion time given to the design; a non-equal-time shaper's
+    move ends the shaper's length later (see :func:`cycle_time_table`).
+    Residuals and peaks are computed on a grid of motion times ``step``
+    apart; the crossing into the allowed band is refined with Brent's method.
 
     Examples
     --------
     >>> round(shortest_motion_time("solid", 1.0), 3) > round(shortest_motion_time("fbc", 1.0), 3)
     True
+    >>> round(shortest_motion_time("fbc_damping", 0.5, limits=PAPER_MOVE_LIMITS), 3)
+    0.361
     """
     tolerance = check.positive("tolerance", tolerance, "m/s^2")
     slowest = check.positive("slowest", slowest, "s")
     step = check.positive("step", step, "s")
-
-    def excess(durations):
-        durations = np.atleast_1d(durations)
-        designs = [design(method, rest_to_rest(distance, T), design_load) for T in durations]
-        return np.atleast_1d(residual_acceleration(designs, [plant] * len(designs))) - tolerance
-
+    if limits is not None and not isinstance(limits, TcpLimits):
+        raise ValueError(f"limits must be a TcpLimits or None; got {type(limits).__name__}")
+    excess = _excess(method, tolerance, design_load, plant, distance, limits)
     grid = np.arange(step, slowest + 0.5 * step, step)
     above = np.flatnonzero(excess(grid) > 0.0)
     if above.size == 0:
@@ -51,6 +151,43 @@ def shortest_motion_time(method: str, tolerance: float, design_load: ElasticLoad
     if last == grid.size - 1:
         raise ValueError(f"tolerance {tolerance} m/s^2 is not reached by {method} up to T = {slowest} s")
     return float(brentq(lambda T: float(excess(T)[0]), grid[last], grid[last + 1], xtol=1e-9))
+
+
+def cycle_time_table(methods, tolerance: float = 0.5, limits: TcpLimits | None = PAPER_MOVE_LIMITS,
+                     design_load: ElasticLoad = TESTBED, plant: ElasticLoad = TESTBED,
+                     distance: float = 0.55) -> Table:
+    """Per method: shortest T, when the move ends, what limits it, its peaks and residual there.
+
+    "limited by" names the constraint that is active at the shortest T
+    (residual, acceleration or velocity); "grid" if the grid's shortest
+    motion time is allowed, "discontinuity" if the design itself jumps there
+    (a learned policy can change its actions abruptly with T).
+
+    Examples
+    --------
+    >>> table = cycle_time_table(["solid", "fbc_damping"])
+    >>> [row[3] for row in table.rows]
+    ['residual', 'velocity']
+    """
+    if isinstance(methods, str) or len(methods) == 0:
+        raise ValueError(f"methods must be a non-empty sequence of method names; got {methods!r}")
+    rows = []
+    for method in methods:
+        T = shortest_motion_time(method, tolerance, design_load, plant, distance, limits=limits)
+        u = design(method, rest_to_rest(distance, T), design_load)
+        residual = residual_acceleration(u, plant)
+        peaks = peak(u, 2), peak(u, 1)
+        bound = {"residual": residual / tolerance}
+        if limits is not None:
+            bound.update(acceleration=peaks[0] / limits.acceleration, velocity=peaks[1] / limits.velocity)
+        active = max(bound, key=bound.get)
+        if bound[active] < 1 - 1e-6:
+            active = "grid" if T <= 0.005 + 1e-12 else "discontinuity"
+        shown = "at round-off floor" if residual <= numerical_floor(u, plant) else f"{residual:.3g}"
+        rows.append([method, f"{T:.3f}", f"{u.duration:.3f}", active,
+                     f"{peaks[0]:.1f}", f"{peaks[1]:.2f}", shown])
+    return Table(["method", "shortest T (s)", "move ends (s)", "limited by", "peak TCP acc. (m/s²)",
+                  "peak TCP vel. (m/s)", "residual (m/s²)"], rows)
 
 
 @exercise("5.1", "the shortest motion time from which on the solid move leaves at most 0.5 m/s^2",

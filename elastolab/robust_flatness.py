@@ -27,6 +27,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -40,10 +41,15 @@ __all__ = ["robust_flat_output", "fbc_robust", "spectrum_of_velocity"]
 _ORDER = 4  # derivatives 1..4 vanish at both ends, as in the paper's degree-9 design
 
 
+@functools.lru_cache(maxsize=64)
+def _gauss_legendre(nodes: int) -> tuple:
+    return np.polynomial.legendre.leggauss(nodes)
+
+
 def _exponential_moments(kappa: complex, degree: int) -> np.ndarray:
     """integral_0^1 s^j exp(kappa s) ds for j = 0..degree (Gauss-Legendre, converged)."""
-    nodes = max(64, int(abs(kappa)) + 2 * degree + 32)
-    x, w = np.polynomial.legendre.leggauss(nodes)
+    nodes = 32 * (1 + (int(abs(kappa)) + 2 * degree + 32) // 32)  # few distinct sizes: cached
+    x, w = _gauss_legendre(nodes)
     s = 0.5 * (x + 1.0)
     return 0.5 * (s[None, :] ** np.arange(degree + 1)[:, None] * np.exp(kappa * s)) @ w
 

@@ -77,6 +77,7 @@ EI_TOLERANCE = 0.05
 """The EI shaper's vibration at the design frequency (Singhose's usual 5 %)."""
 
 _MERGE = 1e-9  # s: breakpoints of the shifted copies closer than this become one
+_MIN_PIECE = 1e-6  # s: shortest reference piece that shape() accepts (1000 x _MERGE)
 
 
 @dataclass(frozen=True)
@@ -273,6 +274,9 @@ def shape(reference: Trajectory, shaper: Shaper, name: str = "") -> Trajectory:
         raise ValueError(f"reference must be a Trajectory; got {type(reference).__name__}")
     if not isinstance(shaper, Shaper):
         raise ValueError(f"shaper must be a Shaper; got {type(shaper).__name__}")
+    if np.min(reference.piece_lengths) < _MIN_PIECE:
+        raise ValueError(f"reference pieces must last at least {_MIN_PIECE:g} s to be shaped "
+                         f"(breakpoints closer than {_MERGE:g} s are merged); got {np.min(reference.piece_lengths):g} s")
     edges = np.sort(np.concatenate([reference.breakpoints + t for t in shaper.times]))
     keep = np.concatenate([[True], np.diff(edges) > _MERGE])
     b = edges[keep]
