@@ -59,3 +59,78 @@ def test_fbc_moves_faster_than_solid_and_bad_tolerance():
     assert shortest_motion_time("fbc", 0.5) < 0.5 * shortest_motion_time("solid", 0.5)
     with pytest.raises(ValueError, match="tolerance"):
         shortest_motion_time("solid", 0.0)
+
+
+# ---- cycle time under TCP limits ----------------------------------------------------------------
+
+from elastolab.cycle_time import PAPER_MOVE_LIMITS, TcpLimits, cycle_time_table, paper_move_limits, peak  # noqa: E402
+
+LIMITED = ["solid", "fbc", "fbc_damping", "zv", "zvd", "zv_equal_time", "zvd_equal_time", "ei"]
+
+
+def test_limits_are_the_paper_moves_peaks_in_closed_form():
+    """beta'(1/2) = 630/256 for degree 9; max |beta''| at the root of beta''' found by dense sampling."""
+    limits = paper_move_limits()
+    assert limits.velocity == pytest.approx(0.55 / 0.4 * 630 / 256, rel=1e-13)
+    s = np.linspace(0.0, 1.0, 2_000_001)
+    beta2 = np.polynomial.polynomial.polyval(s, np.polynomial.polynomial.polyder(el.trajectory.rest_to_rest_shape(9), 2))
+    assert limits.acceleration == pytest.approx(0.55 / 0.4**2 * np.abs(beta2).max(), rel=1e-10)
+    assert 32.0 < limits.acceleration < 32.5 and "assumed" in limits.source
+
+
+@pytest.mark.parametrize("method", ["solid", "fbc_damping", "zvd", "ei_equal_time", "fbc_robust"])
+@pytest.mark.parametrize("derivative", [1, 2, 3])
+def test_peak_is_the_maximum_of_dense_samples(method, derivative):
+    u = el.design(method, el.rest_to_rest(0.55, 0.45), el.TESTBED)
+    t = np.linspace(u.start_time, u.duration, 400_001)
+    dense = np.abs(u(t, derivative)).max()
+    assert dense <= peak(u, derivative) * (1 + 1e-12)
+    assert peak(u, derivative) == pytest.approx(dense, rel=1e-6)
+
+
+@pytest.fixture(scope="module")
+def limited_table():
+    """The cycle-time table under the assumed limits, one row per method (computed once)."""
+    return {row[0]: row for row in cycle_time_table(LIMITED).rows}
+
+
+@pytest.mark.parametrize("method", LIMITED)
+def test_shortest_motion_time_respects_the_limits(method, limited_table):
+    T = float(limited_table[method][1])
+    T = T + 0.0005  # the table rounds T to 1 ms
+    for slower in (T, T + 0.003, T + 0.1, T + 0.5):
+        u = el.design(method, el.rest_to_rest(0.55, slower), el.TESTBED)
+        assert peak(u, 2) <= PAPER_MOVE_LIMITS.acceleration * (1 + 1e-6)
+        assert peak(u, 1) <= PAPER_MOVE_LIMITS.velocity * (1 + 1e-6)
+        assert el.residual_acceleration(u, el.TESTBED) <= 0.5 * (1 + 1e-6)
+    faster = el.design(method, el.rest_to_rest(0.55, T - 0.004), el.TESTBED)
+    violated = [peak(faster, 2) / PAPER_MOVE_LIMITS.acceleration, peak(faster, 1) / PAPER_MOVE_LIMITS.velocity,
+                el.residual_acceleration(faster, el.TESTBED) / 0.5]
+    assert max(violated) > 1.0  # the shortest time is tight
+
+
+def test_limits_make_a_real_trade_off(limited_table):
+    """Without limits FBC damping 'moves 0.55 m in 5 ms'; with them it is velocity-bound near
+    0.36 s, ahead of the shapers, which spend their own length on top."""
+    assert shortest_motion_time("fbc_damping", 0.5) == pytest.approx(0.005)
+    assert shortest_motion_time("fbc_damping", 0.5, limits=PAPER_MOVE_LIMITS) == pytest.approx(
+        float(limited_table["fbc_damping"][1]), abs=6e-4)
+    table = limited_table
+    ends = {m: float(row[2]) for m, row in table.items()}
+    assert 0.3 < ends["fbc_damping"] < ends["zv"] < ends["solid"]
+    assert table["solid"][3] == "residual" and table["fbc_damping"][3] in ("velocity", "acceleration")
+    assert ends["zvd_equal_time"] == pytest.approx(ends["zvd"], abs=2e-3)  # the same move, named two ways
+    for row in table.values():
+        assert float(row[4]) <= PAPER_MOVE_LIMITS.acceleration + 0.05
+        assert float(row[5]) <= PAPER_MOVE_LIMITS.velocity + 0.005
+    assert table["fbc_damping"][6] == "at round-off floor"
+
+
+@pytest.mark.parametrize("kwargs, match", [({"acceleration": 0.0, "velocity": 1.0}, "acceleration"),
+                                            ({"acceleration": 1.0, "velocity": -1.0}, "velocity"),
+                                            ({"acceleration": float("nan"), "velocity": 1.0}, "acceleration")])
+def test_bad_limits(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        TcpLimits(**kwargs)
+    with pytest.raises(ValueError, match="limits"):
+        shortest_motion_time("fbc", 0.5, limits=(30.0, 3.0))
