@@ -40,10 +40,10 @@ import numpy as np
 from . import _plotstyle as style
 from . import _validation as check
 from .design import METHODS, design
-from .experiments import PAPER_METHODS, mismatch_factor
+from .experiments import mismatch_factor
 from .load import TESTBED, ElasticLoad
 from .metrics import residual_acceleration
-from .shaping import SHAPERS, residual_vibration
+from .shaping import SHAPERS
 from .simulator import ExactSolution
 from .trajectory import Trajectory, rest_to_rest
 

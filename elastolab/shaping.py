@@ -14,7 +14,7 @@ amplitude is that of the reference times
 
     V(w_n, zeta) = exp(-sigma t_N) | sum_i A_i exp(sigma t_i) exp(i w_d t_i) |,
 
-the shaper's *residual vibration* (Singer & Seering 1990, eq. 3; here
+the shaper's *residual vibration* (Singer & Seering 1990; here
 exact, the reference's own residual carries the rest).  A shaper is a set of
 zeros of V placed at the design load's frequency:
 
@@ -221,7 +221,7 @@ def residual_vibration(shaper: Shaper, natural_frequency, damping_ratio) -> np.n
 
     V = exp(-zeta w t_N) | sum_i A_i exp(zeta w t_i) exp(i w sqrt(1 - zeta^2) t_i) |
     for a plant of natural frequency w (rad/s, array allowed) and damping
-    ratio zeta < 1 (Singer & Seering 1990, eq. 3).
+    ratio zeta < 1 (Singer & Seering 1990).
 
     Examples
     --------
