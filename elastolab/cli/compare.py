@@ -40,6 +40,9 @@ def compare(experiment: str = "all", runs: int = PAPER.runs, ideal: bool = False
     shown = available_methods() if methods is None else tuple(methods)
     for method in shown:
         check.choice("method", method, METHODS)
+    if experiment == "all" and not {"fbc", "fbc_damping", "solid"} <= set(shown):
+        raise ValueError(f"methods must include 'fbc', 'fbc_damping' and 'solid' for the comparison "
+                         f"table (experiment 'all'); got {list(shown)}")
     target = check_output(out, "out", force)
     from tqdm.auto import tqdm
 

@@ -17,6 +17,8 @@ from .. import _validation as check
 from ..model.load import ElasticLoad
 from ..model.trajectory import Trajectory
 from .flatness import fbc, fbc_damping
+from .robust_flatness import fbc_robust
+from .shaping import ei, ei_equal_time, zv, zv_equal_time, zvd, zvd_equal_time
 
 __all__ = ["METHODS", "MethodUnavailable", "design", "design_all", "solid"]
 
@@ -42,6 +44,13 @@ METHODS: Dict[str, Callable[[Trajectory, ElasticLoad], Trajectory]] = {
     "fbc": fbc,
     "fbc_damping": fbc_damping,
     "dqn": dqn,
+    "zv": zv,
+    "zvd": zvd,
+    "ei": ei,
+    "zv_equal_time": zv_equal_time,
+    "zvd_equal_time": zvd_equal_time,
+    "ei_equal_time": ei_equal_time,
+    "fbc_robust": fbc_robust,
 }
 """Registry of design methods by the names the course and the CLI use."""
 
@@ -52,7 +61,11 @@ def design(method: str, reference: Trajectory, load: ElasticLoad) -> Trajectory:
     Parameters
     ----------
     method : str
-        A name in :data:`METHODS`.
+        A name in :data:`METHODS`: "solid", "fbc", "fbc_damping", "dqn", the
+        input shapers "zv", "zvd", "ei" (the move arrives the shaper's length
+        after T) and their "*_equal_time" variants (the move ends at T), see
+        :mod:`elastolab.designs.shaping`, and "fbc_robust" (flatness with a double
+        zero at the design frequency, :mod:`elastolab.designs.robust_flatness`).
     reference : Trajectory
         The rest-to-rest reference y_ref(t) for the object.
     load : ElasticLoad
@@ -79,7 +92,7 @@ def design(method: str, reference: Trajectory, load: ElasticLoad) -> Trajectory:
         profile = METHODS[method](reference, load)
     except ModuleNotFoundError as error:
         raise MethodUnavailable(
-            f"method {method!r} needs the optional package {error.name!r}: "
+            f"method {method!r} needs the optional package {error.name or error}: "
             'pip install "elastolab[learning]"') from None
     return profile.renamed(method)
 

@@ -4,12 +4,10 @@
   design load (the ideal-plant version of Fig. 5);
 * :func:`mismatch_factor` -- FBC's residual as a multiple of solid's, |1 - w_p^2/w_d^2|;
 * :func:`stiffness_error_for_reduction` -- how wrong c may be for a given reduction;
-* :func:`fbc_break_even_mass` -- the mass below the design mass where FBC stops beating solid;
-* :func:`shortest_motion_time` -- the shortest T from which on a design keeps the
-  residual below a tolerance (the paper's "time saving", made a number).
+* :func:`fbc_break_even_mass` -- the mass below the design mass where FBC stops beating solid.
 
-The last two scan a grid and refine the crossing with Brent's method:
-:func:`first_crossing` is that one step.
+Scanning a grid and refining the crossing with Brent's method is one step,
+:func:`first_crossing` (also used by :mod:`.cycle_time`).
 """
 
 from __future__ import annotations
@@ -25,7 +23,7 @@ from ..model.trajectory import rest_to_rest
 from .metrics import reduction, residual_acceleration
 
 __all__ = ["first_crossing", "mass_sweep", "mismatch_factor", "stiffness_error_for_reduction",
-           "fbc_break_even_mass", "shortest_motion_time"]
+           "fbc_break_even_mass"]
 
 
 def first_crossing(f, grid, xtol: float = 1e-9):
@@ -160,34 +158,3 @@ def fbc_break_even_mass(duration: float = PAPER.duration, step: float = 0.005,
     if mass is None:
         raise ValueError(f"duration {duration} s: FBC beats solid for every mass down to {step} kg")
     return mass
-
-
-def shortest_motion_time(method: str, tolerance: float, design_load: ElasticLoad = PAPER.load,
-                         plant: ElasticLoad = PAPER.load, distance: float = PAPER.distance,
-                         slowest: float = 2.0, step: float = 0.005) -> float:
-    """Shortest T (s) with residual <= ``tolerance`` (m/s^2) for T and every slower motion up to ``slowest``.
-
-    Residuals are computed on a grid of motion times ``step`` apart, scanned
-    from the slowest down (lucky dips of the solid move, chapter 1, do not
-    count); the crossing into the tolerance band is refined with Brent's method.
-
-    Examples
-    --------
-    >>> round(shortest_motion_time("solid", 1.0), 3) > round(shortest_motion_time("fbc", 1.0), 3)
-    True
-    """
-    tolerance = check.positive("tolerance", tolerance, "m/s^2")
-    slowest = check.positive("slowest", slowest, "s")
-    step = check.positive("step", step, "s")
-
-    def excess(durations):
-        designs = [design(method, rest_to_rest(distance, T), design_load) for T in np.atleast_1d(durations)]
-        return np.atleast_1d(residual_acceleration(designs, [plant] * len(designs))) - tolerance
-
-    grid = np.arange(step, slowest + 0.5 * step, step)[::-1]
-    try:
-        crossing = first_crossing(excess, grid)
-    except ValueError:
-        raise ValueError(f"tolerance {tolerance} m/s^2 is not reached by {method} up to "
-                         f"T = {slowest} s") from None
-    return float(grid[-1]) if crossing is None else crossing

@@ -6,6 +6,8 @@ Each function returns a :class:`matplotlib.figure.Figure` in the course style
 
 from __future__ import annotations
 
+import string
+
 import numpy as np
 
 from ..evaluation.analysis import mismatch_factor
@@ -19,7 +21,7 @@ __all__ = ["figure_signals", "figure_boxes", "figure_mass_sweep"]
 def _letter(method: str, methods) -> str:
     """The paper's panel letter of ``method`` (a FBC damping, b FBC, c Double DQN, d solid)."""
     order = PAPER_METHODS + tuple(m for m in methods if m not in PAPER_METHODS)
-    return "abcdefghij"[order.index(method)]
+    return string.ascii_lowercase[order.index(method)]
 
 
 def _simulated_note(ideal: bool, runs=None) -> str:

@@ -13,7 +13,7 @@ from ..evaluation.effort import METHOD_SOURCES, method_lines
 from ..evaluation.testbed import EFFECTS
 from . import style
 
-__all__ = ["Table", "comparison_table", "testbed_table", "effort_table"]
+__all__ = ["Table", "comparison_table", "testbed_table", "effort_table", "cycle_time_table"]
 
 class Table:
     """A header and rows of strings; ``str(table)`` is Markdown, notebooks show HTML.
@@ -94,3 +94,12 @@ def effort_table(counted=None) -> Table:
     return Table(["method", "lines of code", "counted"],
                  [[m, c["lines"], ", ".join(c["sources"]) or "nothing yet"]
                   for m, c in counted.items()])
+
+
+def cycle_time_table(rows) -> Table:
+    """The shortest-motion-time table from :func:`elastolab.evaluation.cycle_time.cycle_times`."""
+    return Table(["method", "shortest T (s)", "move ends (s)", "limited by", "peak TCP acc. (m/s²)",
+                  "peak TCP vel. (m/s)", "residual (m/s²)"],
+                 [[r["method"], f"{r['shortest_T']:.3f}", f"{r['move_ends']:.3f}", r["limited_by"],
+                   f"{r['peak_acceleration']:.1f}", f"{r['peak_velocity']:.2f}",
+                   "at round-off floor" if r["at_floor"] else f"{r['residual']:.3g}"] for r in rows])
