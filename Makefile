@@ -37,8 +37,9 @@ $(PACKAGE_STAMP): $(PACKAGE_FILES)
 	touch $@
 
 ## book: build the course book strictly into _build/html (notebooks executed, cached)
+# ELASTOLAB_STATIC_BOOK=1: the explorers show only their static version (no live widget state).
 book: assets $(PACKAGE_STAMP)
-	$(BIN)/jupyter-book build -W -n --keep-going .
+	ELASTOLAB_STATIC_BOOK=1 $(BIN)/jupyter-book build -W -n --keep-going .
 
 ## unit: unit tests, doctests and every notebook under nbval
 unit: $(STAMP)

@@ -15,6 +15,10 @@ execute:
 bibtex_bibfiles:
   - book/references.bib
 
+# The repository's address, written here only (the notebooks' Colab cells, pyproject.toml's urls and
+# binder/ are checked against it by tests/test_course_setup.py). While the repository is not public,
+# the repository, issues and launch buttons stay off: no dead links. To publish, set the address,
+# then turn on use_repository_button, use_issues_button, binderhub_url and colab_url below.
 repository:
   url: https://github.com/elastolab/elastolab   # must be a GitHub/GitLab/Bitbucket address
   path_to_book: ""
@@ -22,18 +26,19 @@ repository:
 
 html:
   favicon: book/favicon.svg   # without one, browsers request /favicon.ico (a 404)
-  use_repository_button: true
-  use_issues_button: true
+  use_repository_button: false
+  use_issues_button: false
   use_download_button: true   # .ipynb and .md downloads on every page
   use_multitoc_numbering: true
   home_page_in_navbar: true
 
-# Links only (the pages make no request to these services until a reader clicks);
-# thebe stays off because it would load its library from a CDN. See book/intro.md.
+# Links only (the pages make no request to these services until a reader clicks); off while the
+# repository is not public (set binderhub_url: https://mybinder.org and colab_url:
+# https://colab.research.google.com then). thebe stays off: it loads its library from a CDN.
 launch_buttons:
   notebook_interface: jupyterlab
-  binderhub_url: https://mybinder.org
-  colab_url: https://colab.research.google.com
+  binderhub_url: ""
+  colab_url: ""
   jupyterhub_url: ""   # set to your JupyterHub, e.g. https://hub.your-university.edu
   thebe: false
 
@@ -43,6 +48,7 @@ parse:
 sphinx:
   local_extensions:
     authoryear: book/_ext   # bibliography labels that match the author-year citations
+    static_explorer: book/_ext   # the explorers' static version, computed by elastolab at build time
   recursive_update: true   # merge html_theme_options below into Jupyter Book's instead of replacing them
   config:
     # Jupyter Book's default extensions without sphinx_thebe: it puts a script declaring
@@ -61,6 +67,7 @@ sphinx:
       - sphinxcontrib.bibtex
       - sphinx_exercise
       - authoryear   # book/_ext/authoryear.py (see local_extensions)
+      - static_explorer   # book/_ext/static_explorer.py
     html_context:
       default_mode: auto   # follow the reader's light/dark setting (left empty: a console error)
     bibtex_reference_style: author_year
@@ -72,6 +79,10 @@ sphinx:
     # Markdown that cells display (e.g. tables built by the package) is parsed as MyST,
     # not CommonMark, so that pipe tables render as tables.
     nb_render_markdown_format: myst
+    # An explorer offers a live panel (widget view) and the static explorer's placeholder (text/html):
+    # the book shows the static one, which works without a kernel (book/_ext/static_explorer.py).
+    nb_mime_priority_overrides:
+      - [html, text/html, 5]
     mathjax_path: ../mathjax/tex-mml-chtml.js
     nb_ipywidgets_js:
       ../ipywidgets/offline.js: {}

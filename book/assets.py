@@ -1,7 +1,7 @@
 """Copy the JavaScript the built book needs into ``book/_extra/`` (served from the site root).
 
-The built book must work with no network: the ipywidgets manager, require.js, MathJax and the
-meshcat viewer are served from the site itself instead of a CDN. Nothing here is committed:
+The built book must work with no network: the ipywidgets manager, require.js, MathJax, Plotly.js
+and the meshcat viewer are served from the site itself instead of a CDN. Nothing here is committed:
 ``npm ci`` fetches the pinned npm packages (``package.json``/``package-lock.json``) into
 ``node_modules/``, the meshcat viewer comes from the installed meshcat wheel, and this script
 copies them into ``book/_extra/``, which ``_config.yml`` names in ``html_extra_path``.
@@ -13,6 +13,8 @@ Layout of the site root after the build::
     ipywidgets/embed-amd.js    npm @jupyter-widgets/html-manager (with its font files)
     chapters/@jupyter-widgets/ the same font files, where icon widgets on chapter pages ask
     mathjax/tex-mml-chtml.js   npm mathjax (es5 build, with fonts and lazily loaded parts)
+    explorer/plotly-basic.min.js  npm plotly.js-basic-dist-min (the static explorers' plots)
+    explorer/static_explorer.js   book/static_explorer.js and .css (this project's)
     meshcat/main.min.js        meshcat-python wheel (elastolab.presentation.delta.install_viewer)
 
 Usage: ``python book/assets.py`` (the Makefile's ``assets`` step).
@@ -60,12 +62,20 @@ def _copy_mathjax(dest: Path) -> None:
     shutil.copytree(es5, dest, ignore=unused)
 
 
+def _copy_explorer(dest: Path) -> None:
+    dest.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(NODE_MODULES / "plotly.js-basic-dist-min" / "plotly-basic.min.js", dest / "plotly-basic.min.js")
+    for name in ("static_explorer.js", "static_explorer.css"):
+        shutil.copy2(ROOT / "book" / name, dest / name)
+
+
 def main() -> int:
     if not NODE_MODULES.is_dir():
         print("node_modules/ is missing: run `npm ci` first (the Makefile does).", file=sys.stderr)
         return 1
     _copy_ipywidgets(EXTRA / "ipywidgets", EXTRA / "chapters" / "@jupyter-widgets")
     _copy_mathjax(EXTRA / "mathjax")
+    _copy_explorer(EXTRA / "explorer")
     install_viewer(EXTRA)  # meshcat/main.min.js from the meshcat wheel
     print(f"book assets copied into {EXTRA.relative_to(ROOT)}/")
     return 0
