@@ -21,9 +21,9 @@ True
 
 from __future__ import annotations
 
-import math
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
+from numbers import Real
 
 import numpy as np
 
@@ -51,7 +51,9 @@ class Control:
     step: float
 
     def checked(self, name: str, value) -> float:
-        """``value`` as float, or ValueError naming ``name``, the value and the range."""
+        """``value`` as float, or ValueError naming ``name``, the value and the range (a bool or a string is no number)."""
+        if isinstance(value, bool) or not isinstance(value, Real):
+            raise ValueError(f"{name} must be a number in [{self.low:g}, {self.high:g}] {self.unit}; got {value!r}")
         value = check.finite(name, value, self.unit)
         if not self.low <= value <= self.high:
             raise ValueError(

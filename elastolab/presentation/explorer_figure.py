@@ -11,7 +11,7 @@ the traces listed in :data:`TRACES`.
 Examples
 --------
 >>> fig = figure(["solid", "fbc"])
->>> [trace["name"] for trace in fig["data"]][:2]
+>>> [trace.get("name") for trace in fig["data"]][:2]
 ['solid', 'drawn method']
 >>> fig["data"][TRACES["residuals"]]["x"]
 ['solid', 'FBC']

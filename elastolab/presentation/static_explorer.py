@@ -110,6 +110,8 @@ class StaticExplorer:
         Travel (m) and observation window after arrival (s).
     signal_budget : int
         Bytes the stored signals may take (default :data:`SIGNAL_BUDGET`).
+    nodes : dict of str to sequence of float, optional
+        Other nodes for some axes (increasing, inside the control's range); default :data:`NODES`.
 
     Attributes
     ----------
@@ -131,7 +133,7 @@ class StaticExplorer:
     """
 
     def __init__(self, methods, controls, distance: float = PAPER.distance, window: float = PAPER.window,
-                 signal_budget: int = SIGNAL_BUDGET):
+                 signal_budget: int = SIGNAL_BUDGET, nodes=None):
         self.methods = [check.choice("method", m, METHODS) for m in methods]
         if not self.methods:
             raise ValueError("methods must name at least one registered method; got none")
@@ -143,12 +145,13 @@ class StaticExplorer:
         self.distance = check.finite("distance", distance, "m")
         self.window = check.positive("window", window, "s")
         self.signal_budget = check.integer_at_least("signal_budget", signal_budget, 1)
-        self.shape = tuple(len(NODES[a]) for a in self.axes)
+        self.nodes = {a: _checked_nodes(a, (nodes or {}).get(a, NODES[a])) for a in NODES}
+        self.shape = tuple(len(self.nodes[a]) for a in self.axes)
         self._designs = DesignCache(size=4096)
         self.failures: dict = {}
         self.dims = {m: self._dims_of(m) for m in self.methods}
-        self.residuals = {m: self._residual_grid(m) for m in self.methods}
         self.signal_nodes = self._signal_nodes()
+        self.residuals = {m: self._residual_grid(m) for m in self.methods}
         self.signals = {m: self._signal_grid(m) for m in self.methods}
 
     # -- grid ---------------------------------------------------------------
@@ -159,10 +162,10 @@ class StaticExplorer:
 
     def node_index(self, axis: str, value: float) -> int:
         """Index of the node of ``axis`` at ``value``; ValueError if the grid has no such node."""
-        nodes = np.asarray(NODES[axis])
+        nodes = np.asarray(self.nodes[axis])
         i = int(np.argmin(np.abs(nodes - value)))
         if not math.isclose(nodes[i], value, rel_tol=1e-9):
-            raise ValueError(f"{axis} must be one of the grid's nodes {NODES[axis]}; got {value!r}")
+            raise ValueError(f"{axis} must be one of the grid's nodes {self.nodes[axis]}; got {value!r}")
         return i
 
     def _case(self, values: dict) -> Case:
@@ -177,7 +180,7 @@ class StaticExplorer:
         """Axes the method's residual depends on: the design mass only if the design changes with it."""
         if not self.mismatch:
             return tuple(self.axes)
-        low, high = (PAPER.load.with_mass(NODES["design_mass"][i]) for i in (0, -1))
+        low, high = (PAPER.load.with_mass(self.nodes["design_mass"][i]) for i in (0, -1))
         try:
             a, b = (self._designs(method, self.distance, PAPER.duration, load) for load in (low, high))
         except ValueError:
@@ -187,22 +190,22 @@ class StaticExplorer:
 
     def _residual_grid(self, method: str) -> np.ndarray:
         dims = self.dims[method]
-        shape = tuple(len(NODES[a]) for a in dims)
+        shape = tuple(len(self.nodes[a]) for a in dims)
         grid = np.full(shape, np.nan, dtype=np.float32)
         design_dims = [a for a in self._design_axes() if a in dims] or ["duration"]
         plant_dims = [a for a in dims if a not in design_dims]
         pairs, where = [], []
-        for design_index in itertools.product(*(range(len(NODES[a])) for a in design_dims)):
-            values = {a: NODES[a][i] for a, i in zip(design_dims, design_index)}
+        for design_index in itertools.product(*(range(len(self.nodes[a])) for a in design_dims)):
+            values = {a: self.nodes[a][i] for a, i in zip(design_dims, design_index)}
             case = self._case(values)
             try:
                 profile = self._designs(method, self.distance, case.duration, case.design_load)
             except ValueError as error:
                 self.failures.setdefault(method, str(error))
                 continue
-            for plant_index in itertools.product(*(range(len(NODES[a])) for a in plant_dims)):
+            for plant_index in itertools.product(*(range(len(self.nodes[a])) for a in plant_dims)):
                 index = dict(zip(design_dims, design_index)) | dict(zip(plant_dims, plant_index))
-                plant = case.with_values(mass=NODES["mass"][index["mass"]]).plant
+                plant = case.with_values(mass=self.nodes["mass"][index["mass"]]).plant
                 pairs.append((profile, plant))
                 where.append(tuple(index[a] for a in dims))
         for start in range(0, len(pairs), _CHUNK):
@@ -219,9 +222,9 @@ class StaticExplorer:
         strides = {a: 1 for a in self.axes}
 
         def subset(axis):
-            n = len(NODES[axis])
+            n = len(self.nodes[axis])
             keep = set(range(0, n, strides[axis])) | {n - 1}
-            keep |= {int(np.argmin(np.abs(np.asarray(NODES[axis]) - v))) for v in _KEPT[axis]}
+            keep |= {int(np.argmin(np.abs(np.asarray(self.nodes[axis]) - v))) for v in _KEPT[axis]}
             return np.array(sorted(keep))
 
         def size():
@@ -234,8 +237,9 @@ class StaticExplorer:
 
         while size() > self.signal_budget:
             axis = max(self.axes, key=lambda a: len(subset(a)))
-            if strides[axis] >= len(NODES[axis]):
-                break
+            if strides[axis] >= len(self.nodes[axis]):
+                raise ValueError(f"signal_budget must be >= {size()} bytes for these methods (the signals "
+                                 f"of the paper's cases alone); got {self.signal_budget}")
             strides[axis] *= 2
         return {a: subset(a) for a in self.axes}
 
@@ -250,7 +254,7 @@ class StaticExplorer:
         acceleration = np.zeros(tuple(len(nodes[a]) for a in dims) + (samples,))
         correction = np.zeros(tuple(len(nodes[a]) for a in cdims) + (samples,))
         for index in itertools.product(*(range(len(nodes[a])) for a in dims)):
-            values = {a: NODES[a][nodes[a][i]] for a, i in zip(dims, index)}
+            values = {a: self.nodes[a][nodes[a][i]] for a, i in zip(dims, index)}
             values.setdefault("duration", PAPER.duration)
             case = self._case(values)
             try:
@@ -270,8 +274,9 @@ class StaticExplorer:
     def data(self) -> dict:
         """Everything the page's script needs, as JSON-ready values."""
         nodes = self.signal_nodes
-        nearest = {a: [int(np.argmin(np.abs(nodes[a] - i))) for i in range(len(NODES[a]))] for a in self.axes}
-        durations = [NODES["duration"][i] for i in nodes["duration"]]
+        stored = {a: np.asarray(self.nodes[a])[nodes[a]] for a in self.axes}
+        nearest = {a: [int(np.argmin(np.abs(stored[a] - v))) for v in self.nodes[a]] for a in self.axes}
+        durations = [self.nodes["duration"][i] for i in nodes["duration"]]
         return {
             "axes": [self._axis(a) for a in self.axes],
             "methods": [{"name": m, "label": style.label(m), "color": style.color(m)} for m in self.methods],
@@ -300,8 +305,8 @@ class StaticExplorer:
         unit, factor, fmt = _DISPLAY[axis]
         default = CONTROLS[axis].default
         return {"name": axis, "label": CONTROLS[axis].label.replace("design mass", "design mass m_d"),
-                "unit": unit, "values": [fmt.format(factor * v) for v in NODES[axis]],
-                "value": int(np.argmin(np.abs(np.asarray(NODES[axis]) - default)))}
+                "unit": unit, "values": [fmt.format(factor * v) for v in self.nodes[axis]],
+                "value": int(np.argmin(np.abs(np.asarray(self.nodes[axis]) - default)))}
 
     def html(self, element_id: str) -> str:
         """The explorer's HTML: labelled range inputs, readout, figure container and its data."""
@@ -335,13 +340,23 @@ class StaticExplorer:
     def note(self) -> str:
         """What the static page shows and where it comes from."""
         names = {"mass": "plant masses", "duration": "motion times", "design_mass": "design masses"}
-        grid = " × ".join(f"{len(NODES[a])} {names[a]}" for a in self.axes)
+        grid = " × ".join(f"{len(self.nodes[a])} {names[a]}" for a in self.axes)
         stored = " × ".join(str(len(self.signal_nodes[a])) for a in self.axes)
         text = (f"Computed by elastolab when the book was built, for every slider position ({grid}); "
                 f"the signals are stored for {stored} of them, and the nearest is drawn. ")
         if self.live_only:
             text += "Live in Jupyter also: " + ", ".join(CONTROLS[c].label for c in self.live_only) + ". "
         return text + "Run the notebook for any value in between."
+
+
+def _checked_nodes(axis: str, values) -> tuple:
+    """``values`` as a tuple of floats, increasing and inside the control's safe range, or ValueError."""
+    spec = CONTROLS[axis]
+    values = tuple(spec.checked(f"nodes[{axis!r}]", v) for v in values)
+    if len(values) < 2 or any(b <= a for a, b in zip(values, values[1:])):
+        raise ValueError(f"nodes[{axis!r}] must be at least 2 increasing values in "
+                         f"[{spec.low:g}, {spec.high:g}] {spec.unit}; got {values!r}")
+    return values
 
 
 # -- the notebook/book hand-over ------------------------------------------------

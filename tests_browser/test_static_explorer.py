@@ -1,0 +1,171 @@
+"""The static explorers of the built book, with no kernel and no network: every labelled slider moves the figure.
+
+For each page with an explorer: every ``<input type="range">`` has a label and a
+live readout; moving it with the keyboard changes the readout, the figure and the
+text the page reads out; the chapter-2 case (98 g on the spring, designs for 281 g)
+shows FBC above solid.  The redraw times the page records are printed (the
+targets are shown by ``benchmarks/explorer.py``, not asserted here).  Page weights:
+every chapter page, HTML and its own data and images, within 1.5 MB (scripts and
+styles served once from the site root not counted).
+"""
+
+from __future__ import annotations
+
+import re
+import statistics
+
+import pytest
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
+from conftest import PHONE, SITE, site_pages
+
+PAGE_BUDGET = 1_500_000  # bytes per chapter page
+SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "searchindex.js", "genindex.html")
+
+
+def explorer_pages() -> list[str]:
+    return [p for p in site_pages() if 'class="elastolab-explorer"' in (SITE / p).read_text(encoding="utf-8")]
+
+
+def _open(context, base_url, path, viewport=None):
+    page = context.new_page()
+    errors = []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    if viewport:
+        page.set_viewport_size(viewport)
+    page.goto(f"{base_url}/{path}", wait_until="load")
+    page.wait_for_function("() => [...document.querySelectorAll('.elastolab-explorer')]"
+                           ".every(e => e.dataset.ready === 'true' && e.querySelector('.main-svg'))")
+    return page, errors
+
+
+def _figure_state(explorer) -> str:
+    """What the figure draws: the path data of its traces and the bar heights."""
+    return explorer.evaluate("e => [...e.querySelectorAll('.elx-figure path.js-line, .elx-figure .bars path')]"
+                             ".map(p => p.getAttribute('d')).join('|')")
+
+
+def test_the_book_has_explorers():
+    assert len(explorer_pages()) >= 3
+
+
+@pytest.mark.parametrize("path", explorer_pages())
+def test_every_slider_moves_the_figure(browser_context, base_url, path):
+    before_offline = len(browser_context.offline_requests)
+    page, errors = _open(browser_context, base_url, path)
+    redraws = []
+    try:
+        for explorer in page.locator(".elastolab-explorer").all():
+            explorer.scroll_into_view_if_needed()
+            sliders = explorer.locator("input[type=range]")
+            assert sliders.count() >= 2
+            for i in range(sliders.count()):
+                slider = sliders.nth(i)
+                ident = slider.get_attribute("id")
+                label = explorer.locator(f"label[for='{ident}']")
+                assert re.search(r"\((g|s)\)$", label.inner_text()), label.inner_text()  # quantity and unit
+                readout = explorer.locator(f"output[for='{ident}']")
+                figure, text, value = _figure_state(explorer), explorer.locator(".elx-readout").inner_text(), \
+                    readout.inner_text()
+                revision = explorer.get_attribute("data-revision")
+                slider.focus()
+                slider.press("End" if slider.input_value() != slider.get_attribute("max") else "Home")
+                page.wait_for_function("([e, r]) => e.dataset.revision !== r",
+                                       arg=[explorer.element_handle(), revision], timeout=10_000)
+                assert readout.inner_text() != value, f"{ident}: the readout did not change"
+                assert slider.get_attribute("aria-valuetext") == readout.inner_text()
+                assert explorer.locator(".elx-readout").inner_text() != text
+                assert _figure_state(explorer) != figure, f"{ident}: the figure did not change"
+                redraws.append(float(explorer.get_attribute("data-redraw-ms")))
+                slider.press("Home" if slider.input_value() == slider.get_attribute("max") else "End")
+            menu = explorer.locator("select")
+            assert explorer.locator(f"label[for='{menu.get_attribute('id')}']").count() == 1
+    finally:
+        page.close()
+    print(f"\n{path}: {len(redraws)} slider changes, redraw median {statistics.median(redraws):.1f} ms, "
+          f"max {max(redraws):.1f} ms (Chromium, this machine)")
+    assert not errors, errors
+    assert browser_context.offline_requests[before_offline:] == []
+
+
+def _set_slider(page, explorer, axis, shown):
+    """Step the slider of ``axis`` to the node whose readout is ``shown`` (e.g. '98 g')."""
+    slider = explorer.locator(f"input[data-axis='{axis}']")
+    slider.focus()
+    slider.press("Home")
+    for _ in range(int(slider.get_attribute("max")) + 1):
+        if slider.get_attribute("aria-valuetext") == shown:
+            return
+        slider.press("ArrowRight")
+    raise AssertionError(f"{axis}: no position shows {shown!r}")
+
+
+def _residuals(explorer) -> dict:
+    text = explorer.locator(".elx-readout").inner_text()
+    return {name: float(value) for name, value in re.findall(r"(solid|FBC damping|FBC) ([\d.e+-]+) m/s²", text)}
+
+
+def test_chapter_2_fbc_overtakes_solid_at_98_g(browser_context, base_url):
+    """Chapter 2 asks: plant 98 g, designs for 281 g, and watch FBC overtake solid."""
+    path = next(p for p in explorer_pages() if "02_" in p)
+    page, errors = _open(browser_context, base_url, path)
+    try:
+        explorer = page.locator(".elastolab-explorer").first
+        assert explorer.locator("input[data-axis='design_mass']").get_attribute("aria-valuetext") == "281 g"
+        assert _residuals(explorer)["FBC"] < _residuals(explorer)["solid"]
+        _set_slider(page, explorer, "mass", "98 g")
+        residuals = _residuals(explorer)
+        assert residuals["FBC"] > residuals["solid"], residuals
+        assert "lowest: solid" in explorer.locator(".elx-readout").inner_text()
+    finally:
+        page.close()
+    assert not errors, errors
+
+
+@pytest.mark.parametrize("path", explorer_pages())
+def test_explorer_fits_a_phone(browser_context, base_url, screenshot_dir, path):
+    page, errors = _open(browser_context, base_url, path, viewport=PHONE)
+    try:
+        for i, explorer in enumerate(page.locator(".elastolab-explorer").all()):
+            explorer.scroll_into_view_if_needed()
+            box, figure = explorer.bounding_box(), explorer.locator(".elx-figure .main-svg").first.bounding_box()
+            assert box["x"] >= 0 and box["x"] + box["width"] <= PHONE["width"] + 1
+            assert figure["width"] <= box["width"] + 1
+            explorer.screenshot(path=str(screenshot_dir / f"explorer-phone-{path.replace('/', '__')}-{i}.png"))
+    finally:
+        page.close()
+    assert not errors, errors
+
+
+def _page_weight(context, base_url, path) -> tuple[int, dict]:
+    page = context.new_page()
+    sizes = {}
+
+    def record(response):
+        local = response.url.removeprefix(base_url + "/").split("?")[0]
+        if response.ok and not local.startswith(SHARED):
+            try:
+                sizes[local] = len(response.body())
+            except Exception:
+                pass
+    page.on("response", record)
+    try:
+        page.goto(f"{base_url}/{path}", wait_until="load")
+        page.evaluate("async () => { for (let y = 0; y < document.body.scrollHeight; y += 600) "
+                      "{ window.scrollTo(0, y); await new Promise(r => setTimeout(r, 30)); } }")
+        try:
+            page.wait_for_load_state("networkidle", timeout=10_000)
+        except PlaywrightTimeout:
+            pass
+    finally:
+        page.close()
+    return sum(sizes.values()), sizes
+
+
+@pytest.mark.parametrize("path", [p for p in site_pages() if p.startswith("chapters/")])
+def test_page_weight_within_budget(browser_context, base_url, path):
+    total, sizes = _page_weight(browser_context, base_url, path)
+    largest = sorted(sizes.items(), key=lambda kv: -kv[1])[:4]
+    print(f"\n{path}: {total / 1e6:.3f} MB (" + ", ".join(f"{k} {v / 1e3:.0f} kB" for k, v in largest) + ")")
+    assert total <= PAGE_BUDGET, f"{path}: {total} bytes > {PAGE_BUDGET}: {largest}"
