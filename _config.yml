@@ -84,6 +84,8 @@ sphinx:
     nb_mime_priority_overrides:
       - [html, text/html, 5]
     mathjax_path: ../mathjax/tex-mml-chtml.js
+    html_js_files:
+      - ["../a11y/a11y.js", {defer: defer}]   # book/a11y.js: the theme's markup made axe-clean
     nb_ipywidgets_js:
       ../ipywidgets/offline.js: {}
       ../ipywidgets/require.js: {}

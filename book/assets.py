@@ -15,6 +15,7 @@ Layout of the site root after the build::
     mathjax/tex-mml-chtml.js   npm mathjax (es5 build, with fonts and lazily loaded parts)
     explorer/plotly-basic.min.js  npm plotly.js-basic-dist-min (the static explorers' plots)
     explorer/static_explorer.js   book/static_explorer.js and .css (this project's)
+    a11y/a11y.js               book/a11y.js (this project's repairs of the theme's markup, every page)
     meshcat/main.min.js        meshcat-python wheel (elastolab.presentation.delta.install_viewer)
 
 Usage: ``python book/assets.py`` (the Makefile's ``assets`` step).
@@ -69,6 +70,11 @@ def _copy_explorer(dest: Path) -> None:
         shutil.copy2(ROOT / "book" / name, dest / name)
 
 
+def _copy_a11y(dest: Path) -> None:
+    dest.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(ROOT / "book" / "a11y.js", dest / "a11y.js")
+
+
 def main() -> int:
     if not NODE_MODULES.is_dir():
         print("node_modules/ is missing: run `npm ci` first (the Makefile does).", file=sys.stderr)
@@ -76,6 +82,7 @@ def main() -> int:
     _copy_ipywidgets(EXTRA / "ipywidgets", EXTRA / "chapters" / "@jupyter-widgets")
     _copy_mathjax(EXTRA / "mathjax")
     _copy_explorer(EXTRA / "explorer")
+    _copy_a11y(EXTRA / "a11y")
     install_viewer(EXTRA)  # meshcat/main.min.js from the meshcat wheel
     print(f"book assets copied into {EXTRA.relative_to(ROOT)}/")
     return 0

@@ -82,14 +82,14 @@
     var n = data.samples, i = offset(s.dims, this.signalSizes, nearest);
     var j = offset(s.correction_dims, this.signalSizes, nearest);
     var motion = data.motion;  // samples during the motion; y'' has its own scale before and after arrival
-    var acceleration = new Array(n), correction = new Array(n);
+    var acceleration = new Float32Array(n), correction = new Float32Array(n);
     var a0 = stored.accelerationScale[2 * i] / 127, a1 = stored.accelerationScale[2 * i + 1] / 127;
     var c0 = stored.correctionScale[j] / 127;
     for (var k = 0; k < n; k++) {
       acceleration[k] = stored.acceleration[i * n + k] * (k < motion ? a0 : a1);
       correction[k] = stored.correction[j * n + k] * c0;
     }
-    return { t: Array.from(this.times[nearest.duration]), acceleration: acceleration,
+    return { t: this.times[nearest.duration], acceleration: acceleration,
              correction: correction, index: nearest };
   };
 

@@ -1,0 +1,44 @@
+// Accessibility repairs of markup this project does not write (elastolab): the theme's buttons,
+// the bibliography's list roles and the names of ipywidgets sliders. Each was a serious or
+// critical axe-core violation (tests_browser/test_accessibility.py runs axe over every page).
+// Served from the site root (book/assets.py) and loaded on every page (html_js_files).
+(function () {
+  "use strict";
+  function repair(root) {
+    // The theme's search buttons say "Search Ctrl+K" but are named "Search": name them by what they show.
+    root.querySelectorAll("button.search-button-field[aria-label]").forEach(function (button) {
+      button.removeAttribute("aria-label");
+    });
+    // The light/dark button is named "Color mode"; its icons' titles would count as its visible text.
+    root.querySelectorAll(".theme-switch-button svg:not([aria-hidden])").forEach(function (icon) {
+      icon.setAttribute("aria-hidden", "true");
+    });
+    // The bibliography is a role=list whose entries carry the deprecated doc-biblioentry role.
+    root.querySelectorAll('.citation-list > [role="doc-biblioentry"]').forEach(function (entry) {
+      entry.setAttribute("role", "listitem");
+    });
+    // ipywidgets: a slider's handle and value box get the name its label shows.
+    root.querySelectorAll(".widget-inline-hbox").forEach(function (widget) {
+      var label = widget.querySelector(".widget-label");
+      var name = label && label.textContent.trim();
+      if (!name) return;
+      widget.querySelectorAll("[role=slider], input, [contenteditable=true]").forEach(function (control) {
+        if (!control.getAttribute("aria-label") && !control.getAttribute("aria-labelledby")) {
+          control.setAttribute("aria-label", name);
+        }
+      });
+    });
+  }
+  var pending = false;
+  function schedule() {
+    if (pending) return;
+    pending = true;
+    window.requestAnimationFrame(function () { pending = false; repair(document); });
+  }
+  function start() {
+    repair(document);
+    new MutationObserver(schedule).observe(document.body, { childList: true, subtree: true });
+  }
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
+  else start();
+})();
