@@ -4,17 +4,30 @@
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
+COURSE_STAMP := $(VENV)/.course-installed
 STAMP  := $(VENV)/.installed
 NPM_STAMP := node_modules/.installed
 
-.PHONY: book test unit browser assets clean
+.PHONY: book test unit browser assets course-check clean
 
-$(STAMP): requirements.txt pyproject.toml
+# The student's install (README): the package with its `course` extra, pinned by requirements.txt.
+$(COURSE_STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -r requirements.txt
-	$(BIN)/pip install --quiet --no-deps -e .
+	$(BIN)/pip install --quiet -c requirements.txt -e ".[course]"
 	touch $@
+
+# The developer tools on top: book build, tests, browser driver (exact pins in requirements.txt).
+$(STAMP): $(COURSE_STAMP)
+	$(BIN)/pip install --quiet -r requirements.txt
+	touch $@
+
+## course-check: chapters 1 and 2 execute in the student's environment (CI runs it before the tools)
+course-check: $(COURSE_STAMP)
+	for chapter in chapters/01_base_excited_mass.ipynb chapters/02_differential_flatness.ipynb; do \
+	    $(BIN)/jupyter nbconvert --to notebook --execute --ExecutePreprocessor.timeout=300 \
+	        --stdout $$chapter > /dev/null || exit 1; \
+	done
 
 # JavaScript the offline book serves (require.js, the ipywidgets manager, MathJax), exactly as
 # pinned in package-lock.json. Never committed: node_modules/ and book/_extra/ are gitignored.
