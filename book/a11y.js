@@ -9,8 +9,11 @@
     root.querySelectorAll("button.search-button-field[aria-label]").forEach(function (button) {
       button.removeAttribute("aria-label");
     });
-    // The light/dark button is named "Color mode"; its icons' titles would count as its visible text.
-    root.querySelectorAll(".theme-switch-button svg:not([aria-hidden])").forEach(function (icon) {
+    // The light/dark button is named "Color mode"; its icons' titles ("Light", "System Settings")
+    // count as its visible text, which the name then lacks. The icons are decoration: drop the titles.
+    root.querySelectorAll(".theme-switch-button svg").forEach(function (icon) {
+      icon.querySelectorAll("title").forEach(function (title) { title.remove(); });
+      icon.removeAttribute("aria-labelledby");
       icon.setAttribute("aria-hidden", "true");
     });
     // The bibliography is a role=list whose entries carry the deprecated doc-biblioentry role.
@@ -33,7 +36,7 @@
   function schedule() {
     if (pending) return;
     pending = true;
-    window.requestAnimationFrame(function () { pending = false; repair(document); });
+    window.setTimeout(function () { pending = false; repair(document); }, 0);
   }
   function start() {
     repair(document);
