@@ -20,7 +20,7 @@ from playwright.sync_api import TimeoutError as PlaywrightTimeout
 from conftest import PHONE, SITE, site_pages
 
 PAGE_BUDGET = 1_500_000  # bytes per chapter page
-SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "searchindex.js", "genindex.html")
+SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "a11y/", "searchindex.js")
 
 
 def explorer_pages() -> list[str]:
