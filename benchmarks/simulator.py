@@ -1,22 +1,35 @@
-"""Batched exact simulator against scipy.signal.lsim on the same (load, trajectory) pairs.
+"""Batched exact simulator against a scipy.signal.lsim loop on the same (load, trajectory) pairs.
 
-    python benchmarks/simulator.py [--pairs 1000] [--seed 0]
+    python benchmarks/simulator.py [--pairs 1000] [--batch 25] [--seed 0] [--smoke]
 
-Prints the wall time of both, their ratio (target: >= 50x) and the largest
-relative difference of the object position (target: <= 1e-6; lsim
-interpolates u linearly between its 0.1 ms samples, so part of the
-difference is lsim's own).
+Measured side by side in one run:
+
+* the memory-bandwidth bound: writing the simulator's five outputs (u, u'', y,
+  y', y'', float64) for every pair and sample once, as plain ``fill``s of
+  the same buffers the simulator writes;
+* the exact simulator, ``batch`` pairs a call (each call's output, 20 MB for
+  25 pairs, is reused memory), and once with all pairs in one call (whose
+  fresh output of 5 x 8 bytes x pairs x samples first has to be paged in);
+* ``scipy.signal.lsim`` pair by pair on the same 0.1 ms grid.
+
+Prints the times, the ratios (target: >= 200x) and the largest relative
+difference of the object position (target: <= 1e-6; lsim interpolates u
+linearly between its samples, so part of the difference is lsim's own).
+``--smoke`` runs 10 pairs in a few seconds (CI: the benchmark cannot rot).
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 
 import numpy as np
 from scipy import signal
 
 import elastolab as el
+
+OUTPUTS = 5  # u, u'', y, y', y'' (a Response)
 
 
 def random_pairs(n: int, seed: int):
@@ -33,32 +46,78 @@ def random_pairs(n: int, seed: int):
     return designs, plants
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--pairs", type=int, default=1000)
-    parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
-    designs, plants = random_pairs(args.pairs, args.seed)
-    t = np.arange(0.0, 2.0, 1e-4)  # every move ends by 1 s; 1 s of swing after
-
+def bandwidth_bound(pairs: int, batch: int, samples: int) -> float:
+    """Seconds to write every output sample once: fill a (5, batch, samples) buffer per batch."""
+    buffer = np.empty((OUTPUTS, batch, samples))
+    buffer.fill(0.0)  # page it in first, as the simulator's reused outputs are
     start = time.perf_counter()
-    ours = el.simulate(designs, plants, t).position
-    t_ours = time.perf_counter() - start
+    for first in range(0, pairs, batch):
+        buffer[:, : min(batch, pairs - first)].fill(1.0)
+    return time.perf_counter() - start
 
+
+def exact_in_batches(designs, plants, t, batch: int, positions: np.ndarray) -> float:
+    """Seconds to simulate all pairs ``batch`` at a time, keeping the positions."""
     start = time.perf_counter()
-    worst = 0.0
+    for first in range(0, len(designs), batch):
+        rows = slice(first, first + batch)
+        positions[rows] = el.simulate(designs[rows], plants[rows], t).position
+    return time.perf_counter() - start
+
+
+def exact_in_one_call(designs, plants, t) -> tuple[float, np.ndarray]:
+    start = time.perf_counter()
+    response = el.simulate(designs, plants, t)
+    return time.perf_counter() - start, response.position[:1].copy()
+
+
+def lsim_loop(designs, plants, t, positions: np.ndarray) -> tuple[float, float]:
+    """Seconds for lsim over all pairs, and the largest relative difference to ``positions``."""
+    worst, elapsed = 0.0, 0.0
     for i, (u, p) in enumerate(zip(designs, plants)):
         g = p.transfer_function()
+        start = time.perf_counter()
         _, y, _ = signal.lsim((g.num[0][0], g.den[0][0]), u(t), t)
-        worst = max(worst, np.max(np.abs(ours[i] - y)) / np.max(np.abs(y)))
-    t_lsim = time.perf_counter() - start
+        elapsed += time.perf_counter() - start
+        worst = max(worst, np.max(np.abs(positions[i] - y)) / np.max(np.abs(y)))
+    return elapsed, worst
 
-    print(f"pairs: {args.pairs}, samples each: {t.size} (0.1 ms step over 2 s)")
-    print(f"elastolab batched exact: {t_ours:8.3f} s")
-    print(f"scipy.signal.lsim loop : {t_lsim:8.3f} s")
-    print(f"speed ratio            : {t_lsim / t_ours:8.1f} x   (target >= 50 x)")
-    print(f"largest relative difference of y: {worst:.2e}   (target <= 1e-6)")
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--pairs", type=int, default=1000)
+    parser.add_argument("--batch", type=int, default=25, help="pairs per simulator call")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--smoke", action="store_true", help="10 pairs: a few seconds")
+    args = parser.parse_args(argv)
+    if args.smoke:
+        args.pairs = 10
+    if args.pairs < 1 or args.batch < 1:
+        parser.error("--pairs and --batch must be >= 1")
+    designs, plants = random_pairs(args.pairs, args.seed)
+    t = np.arange(0.0, 2.0, 1e-4)  # every move ends by 1 s; 1 s of swing after
+    positions = np.zeros((args.pairs, t.size))
+
+    exact_in_batches(designs[: args.batch], plants[: args.batch], t, args.batch, positions)  # warm-up
+    bound = bandwidth_bound(args.pairs, args.batch, t.size)
+    ours = exact_in_batches(designs, plants, t, args.batch, positions)
+    one_call, first_row = exact_in_one_call(designs, plants, t)
+    lsim, worst = lsim_loop(designs, plants, t, positions)
+    assert np.array_equal(first_row[0], positions[0]), "one call and batches must agree exactly"
+
+    megabytes = OUTPUTS * 8 * args.pairs * t.size / 1e6
+    print(f"pairs: {args.pairs}, samples each: {t.size} (0.1 ms step over 2 s), "
+          f"{OUTPUTS} outputs: {megabytes:.0f} MB")
+    print(f"memory-bandwidth bound (write every output once): {bound:8.3f} s "
+          f"({megabytes / 1e3 / bound:.1f} GB/s)")
+    print(f"elastolab exact, {args.batch} pairs a call     : {ours:8.3f} s   ({ours / bound:.1f} x the bound)")
+    print(f"elastolab exact, all pairs in one call  : {one_call:8.3f} s   (fresh {megabytes:.0f} MB output)")
+    print(f"scipy.signal.lsim loop                  : {lsim:8.3f} s")
+    print(f"speed ratio lsim / exact ({args.batch} a call)   : {lsim / ours:8.1f} x   (target >= 200 x)")
+    print(f"speed ratio lsim / exact (one call)     : {lsim / one_call:8.1f} x")
+    print(f"largest relative difference of y        : {worst:.2e}   (target <= 1e-6)")
+    return 0 if worst <= 1e-6 else 1
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -17,7 +17,8 @@ from __future__ import annotations
 import numpy as np
 
 from .load import ElasticLoad
-from .trajectory import Trajectory, _derivative_coefficients, rest_to_rest
+from .polynomials import derivative_coefficients
+from .trajectory import Trajectory, rest_to_rest
 
 __all__ = [
     "derivative_combination",
@@ -44,7 +45,7 @@ def derivative_combination(trajectory: Trajectory, weights, name: str = "") -> T
     for j, w in enumerate(weights):
         if w == 0.0:
             continue
-        dj = _derivative_coefficients(trajectory.coefficients, j) / h**j
+        dj = derivative_coefficients(trajectory.coefficients, j) / h**j
         total[:, : dj.shape[1]] += w * dj
     return Trajectory(trajectory.breakpoints, total, name=name or trajectory.name)
 

@@ -14,6 +14,9 @@ from . import _validation as check
 
 __all__ = ["ElasticLoad", "TESTBED"]
 
+_OMEGA_RANGE = (1e-6, 1e6)  # rad/s, see ElasticLoad's notes
+_MAX_DAMPING_RATIO = 1e6
+
 
 @dataclass(frozen=True)
 class ElasticLoad:
@@ -27,6 +30,16 @@ class ElasticLoad:
         Spring stiffness c in N/m, > 0. Default 702 N/m.
     damping : float
         Viscous damping d in N s/m, >= 0. Default 0.135 N s/m.
+
+    Notes
+    -----
+    Valid range: finite real numbers (no ``bool``, no strings) with m > 0,
+    c > 0, d >= 0, a natural frequency sqrt(c/m) in [1e-6, 1e6] rad/s and a
+    damping ratio d / (2 sqrt(c m)) <= 1e6.  The simulator works with the
+    rates c/m and d/m and forms products up to (c/m)^2 and (d/m)^3 with
+    positions and times of the motion; inside these ranges every such
+    product stays between about 1e-100 and 1e100, far from float64's
+    overflow and underflow (1e+-308).  Other values raise ``ValueError``.
 
     Examples
     --------
@@ -45,6 +58,19 @@ class ElasticLoad:
         object.__setattr__(self, "mass", check.positive("mass", self.mass, "kg"))
         object.__setattr__(self, "stiffness", check.positive("stiffness", self.stiffness, "N/m"))
         object.__setattr__(self, "damping", check.non_negative("damping", self.damping, "N s/m"))
+        omega = math.sqrt(self.stiffness) / math.sqrt(self.mass)  # no overflow in c/m itself
+        if not _OMEGA_RANGE[0] <= omega <= _OMEGA_RANGE[1]:
+            raise ValueError(
+                f"stiffness / mass must give a natural frequency sqrt(c/m) in "
+                f"[{_OMEGA_RANGE[0]:g}, {_OMEGA_RANGE[1]:g}] rad/s; got {omega:.6g} rad/s "
+                f"(stiffness={self.stiffness!r} N/m, mass={self.mass!r} kg)"
+            )
+        zeta = self.damping / (2.0 * math.sqrt(self.stiffness) * math.sqrt(self.mass))
+        if zeta > _MAX_DAMPING_RATIO:
+            raise ValueError(
+                f"damping must give a damping ratio d / (2 sqrt(c m)) <= {_MAX_DAMPING_RATIO:g}; "
+                f"got {zeta:.6g} (damping={self.damping!r} N s/m)"
+            )
 
     @property
     def natural_frequency(self) -> float:
@@ -59,7 +85,7 @@ class ElasticLoad:
     @property
     def damping_ratio(self) -> float:
         """Dimensionless damping ratio d / (2 sqrt(c m))."""
-        return self.damping / (2.0 * math.sqrt(self.stiffness * self.mass))
+        return self.damping / (2.0 * math.sqrt(self.stiffness) * math.sqrt(self.mass))
 
     def with_mass(self, mass: float) -> "ElasticLoad":
         """The same spring and damper carrying another mass (kg)."""

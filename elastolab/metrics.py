@@ -7,45 +7,23 @@ import math
 import numpy as np
 
 from . import _validation as check
-from .simulator import ExactSolution
+from .load import ElasticLoad
+from .simulator import PHASE_LIMIT, ExactSolution
+from .trajectory import Trajectory
 
-__all__ = ["residual_acceleration", "reduction", "max_abs_acceleration", "undamped_residual"]
+__all__ = ["residual_acceleration", "residual_floor", "reduction", "max_abs_acceleration", "undamped_residual"]
 
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+_MAX_NODES = 100_000  # Gauss-Legendre nodes per piece in undamped_residual
 
 
 def max_abs_acceleration(solution: ExactSolution, start, stop) -> np.ndarray:
     """max |y''| over [start, stop] for every row of ``solution``, in m/s^2.
 
-    A grid of at least 64 samples per period of the fastest load finds the
-    largest lobe; a golden-section search between its neighbours then
-    locates the peak to ~1e-12 s, so the value is exact, not a grid maximum.
+    Kept for callers of the earlier name; the same as
+    :meth:`ExactSolution.peak_acceleration <elastolab.simulator.ExactSolution.peak_acceleration>`
+    (exact, closed form; u must be constant on the interval).
     """
-    start = np.broadcast_to(np.asarray(start, dtype=float), solution.a0.shape)
-    stop = np.broadcast_to(np.asarray(stop, dtype=float), solution.a0.shape)
-    span = float(np.max(stop - start))
-    fastest_hz = float(np.max(np.sqrt(solution.a0))) / (2.0 * math.pi)
-    n = max(2001, int(math.ceil(64.0 * span * fastest_hz)) + 1)
-    grid = start[:, None] + (stop - start)[:, None] * np.linspace(0.0, 1.0, n)[None, :]
-    values = np.abs(solution(grid).acceleration).reshape(grid.shape)
-    i = np.argmax(values, axis=1)
-    rows = np.arange(grid.shape[0])
-    lo = grid[rows, np.maximum(i - 1, 0)][:, None]
-    hi = grid[rows, np.minimum(i + 1, n - 1)][:, None]
-
-    def f(t):
-        return np.abs(solution(t).acceleration).reshape(t.shape)
-
-    x1, x2 = hi - _GOLDEN * (hi - lo), lo + _GOLDEN * (hi - lo)
-    f1, f2 = f(x1), f(x2)
-    for _ in range(60):  # golden-section search for the maximum, all rows at once
-        left = f1 > f2  # the peak lies in [lo, x2]: drop (x2, hi]; else drop [lo, x1)
-        lo, hi = np.where(left, lo, x1), np.where(left, x2, hi)
-        new = np.where(left, hi - _GOLDEN * (hi - lo), lo + _GOLDEN * (hi - lo))
-        f_new = f(new)
-        x1, x2 = np.where(left, new, x2), np.where(left, x1, new)
-        f1, f2 = np.where(left, f_new, f2), np.where(left, f1, f_new)
-    return np.maximum(values[rows, i], np.maximum(f1, f2)[:, 0])
+    return solution.peak_acceleration(start, stop)
 
 
 def residual_acceleration(u, plant, window: float = 1.0):
@@ -58,11 +36,19 @@ def residual_acceleration(u, plant, window: float = 1.0):
     plant : ElasticLoad or sequence of ElasticLoad
         The load that is really there.
     window : float, optional
-        Length of the observation window after arrival in s, > 0 (default 1).
+        Length of the observation window after arrival in s, > 0 (default 1),
+        with omega_n (T + window) <= 4.5e9 rad (float64 times must resolve
+        the oscillation; about 9e7 s at the paper's testbed).  The peak is
+        found in closed form, so a long window costs no more than a short one.
 
     Returns
     -------
     float, or ndarray for sequences
+
+    Notes
+    -----
+    Compare the value with :func:`residual_floor`: below it, the residual
+    is round-off (the exact value may be anything from 0 to the floor).
 
     Examples
     --------
@@ -72,8 +58,44 @@ def residual_acceleration(u, plant, window: float = 1.0):
     """
     window = check.positive("window", window, "s")
     solution = ExactSolution(u, plant)
-    values = max_abs_acceleration(solution, solution.duration, solution.duration + window)
+    arrival = solution.durations
+    room = solution.time_limit - arrival
+    if np.any(window > room):
+        raise ValueError(
+            f"window must be in (0, {np.min(room):.6g}] s for this load and motion (omega_n (T + window) "
+            f"<= {PHASE_LIMIT:.3g} rad, so that float64 times resolve the oscillation); got {window!r}"
+        )
+    values = solution.peak_acceleration(arrival, arrival + window)
     return values if solution.batched else float(values[0])
+
+
+def residual_floor(u, plant):
+    """Round-off floor of :func:`residual_acceleration` for ``u`` on ``plant``, in m/s^2.
+
+    A residual at or below this value is round-off, not a result: the
+    computation cannot tell it from 0.  For instance, a design that is exact
+    for its plant (FBC damping on the load it was designed for) leaves a
+    residual below its floor.  See
+    :meth:`ExactSolution.acceleration_floor <elastolab.simulator.ExactSolution.acceleration_floor>`
+    for the derivation.
+
+    Returns
+    -------
+    float, or ndarray for sequences
+
+    Examples
+    --------
+    >>> from elastolab import ElasticLoad, design, rest_to_rest
+    >>> load, ref = ElasticLoad(), rest_to_rest(0.55, 0.4)
+    >>> residual_acceleration(ref, load) > residual_floor(ref, load)              # solid: a result
+    True
+    >>> u = design("fbc_damping", ref, load)
+    >>> residual_acceleration(u, load) <= residual_floor(u, load)                # exact: round-off
+    True
+    """
+    solution = ExactSolution(u, plant)
+    floor = solution.acceleration_floor()
+    return floor if solution.batched else float(floor[0])
 
 
 def reduction(residual, baseline):
@@ -84,7 +106,8 @@ def reduction(residual, baseline):
     >>> reduction(1.0, 4.0)
     0.75
     """
-    residual, baseline = np.asarray(residual, dtype=float), np.asarray(baseline, dtype=float)
+    residual = check.real_array("residual", residual, "m/s^2")
+    baseline = check.real_array("baseline", baseline, "m/s^2")
     if np.any(baseline <= 0.0):
         raise ValueError(f"baseline must be > 0 (m/s^2); got {baseline}")
     value = 1.0 - residual / baseline
@@ -104,16 +127,37 @@ def undamped_residual(u, load, nodes: int = 64) -> float:
     piece is taken by Gauss-Legendre quadrature with ``nodes`` points; jumps
     of u' (impulses in u'') and of u are added in closed form.
 
+    Parameters
+    ----------
+    u : Trajectory
+        TCP position profile.
+    load : ElasticLoad
+        An undamped load (damping 0).
+    nodes : int, optional
+        Least number of quadrature nodes per piece, >= 1; a piece spanning
+        omega h radians gets at least omega h + 16 (then the quadrature is
+        exact to round-off), up to 100,000.
+
     Examples
     --------
     >>> from elastolab import ElasticLoad, rest_to_rest
     >>> round(undamped_residual(rest_to_rest(0.55, 0.4), ElasticLoad(damping=0.0)), 3)
     13.736
     """
+    check.instance("u", u, Trajectory)
+    check.instance("load", load, ElasticLoad, "an ElasticLoad")
+    if load.damping != 0.0:
+        raise ValueError(f"load must be undamped (damping 0 N s/m) for this closed form; got damping="
+                         f"{load.damping!r}")
+    nodes = check.integer_at_least("nodes", nodes, 1)
     omega = load.natural_frequency
-    x, w = np.polynomial.legendre.leggauss(nodes)
+    spans = omega * u.piece_lengths
+    if np.max(spans) > _MAX_NODES - 16:
+        raise ValueError(f"u: a piece spans {np.max(spans):.3g} rad of the load's oscillation; the "
+                         f"quadrature needs at most {_MAX_NODES - 16:,} (one node a radian)")
     total = 0.0 + 0.0j
-    for left, right in zip(u.breakpoints[:-1], u.breakpoints[1:]):
+    for left, right, span in zip(u.breakpoints[:-1], u.breakpoints[1:], spans):
+        x, w = np.polynomial.legendre.leggauss(max(nodes, math.ceil(span) + 16))
         t = 0.5 * (right - left) * (x + 1.0) + left
         total += 0.5 * (right - left) * np.sum(w * u(t, 2) * np.exp(-1j * omega * t))
     # Where u' jumps, u'' holds a Dirac impulse; where u jumps, its derivative.

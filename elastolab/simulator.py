@@ -5,13 +5,23 @@ the flat output y_f,
 
     y_f'' + (d/m) y_f' + (c/m) y_f = u,        y = (c/m) y_f + (d/m) y_f'.
 
-The state (y_f, y_f') is continuous even where u jumps (the Double DQN's raw
-step profile), so each polynomial piece of u is solved in closed form:
+The state x = (y_f, y_f') is continuous even where u jumps (the Double DQN's
+raw step profile), so each polynomial piece of u is solved in closed form:
 
 * a polynomial particular solution P (same degree as u, found by
   back-substitution, since c > 0), plus
-* the free response exp(A tau) z_0 of the 2x2 system, written with
-  cos/sin (under-damped) or exponentials (critically and over-damped).
+* the free response exp(A tau) z_0 = C(tau) z_0 + S(tau) (A - sigma I) z_0 of
+  the 2x2 system, with C = exp(sigma tau) cos(omega tau) and
+  S = exp(sigma tau) sin(omega tau) / omega when under-damped (cosh/sinh
+  otherwise), sigma = -d / (2 m).
+
+So on every piece each output -- u, u'', y, y', y'' -- is a polynomial in the
+piece's local time s plus a C(tau) and an S(tau) term; the coefficients are
+computed once per piece, and evaluating is a small matrix product per piece.
+On an evenly spaced time grid the free response is split as
+exp(lambda (Theta_q + phi_r)) = exp(lambda Theta_q) exp(lambda phi_r) over
+blocks of samples (lambda = sigma + i omega), and the polynomial is shifted to
+each block's start (Taylor), so no sample needs a cosine of its own.
 
 Nothing is integrated numerically: the result is exact up to round-off, at any
 time, and vectorised over many (load, trajectory) pairs at once.
@@ -22,23 +32,46 @@ the sum P + exp(A tau) z_0 cancels digits.  Such pieces are detected and
 solved instead with the matrix exponential of the state augmented by the
 polynomial's derivatives (Van Loan's construction): slower, equally exact,
 and well conditioned.
+
+Valid inputs
+------------
+* every time involved (breakpoints, sample times, the ends of an interval)
+  satisfies omega_n |t| <= :data:`PHASE_LIMIT` = 1e-6 / eps (4.5e9 rad): a
+  float64 time carries a relative error of eps, i.e. a phase error of
+  eps omega_n |t|, which must stay below 1e-6 rad;
+* every piece of u is evaluated to 1e-6 of its size: 2 n eps sum_k |c_k| <=
+  1e-6 max |u at the piece ends| (Horner's bound; this refuses, e.g., a
+  flatness design of a move far shorter than the load's period, whose
+  coefficients cancel to many digits);
+* at most :data:`~elastolab._validation.SAMPLE_BUDGET` samples per request.
 """
 
 from __future__ import annotations
 
+import functools
+import math
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 from scipy.linalg import expm
 
+from . import _validation as check
 from .load import ElasticLoad
-from .trajectory import Trajectory, _derivative_coefficients, _horner
+from .polynomials import derivative_coefficients, horner
+from .trajectory import Trajectory
 
-__all__ = ["Response", "ExactSolution", "simulate"]
+__all__ = ["Response", "ExactSolution", "simulate", "PHASE_LIMIT", "CONDITION_LIMIT"]
 
-_CHUNK_SAMPLES = 40_000  # rows x samples evaluated at once (bounds memory)
+_EPS = float(np.finfo(float).eps)
+PHASE_LIMIT = 1e-6 / _EPS
+"""Largest omega_n |t| (rad) for which float64 times resolve the oscillation to 1e-6 rad."""
+CONDITION_LIMIT = 1e-6
+"""Largest relative round-off (Horner's bound) allowed in evaluating a piece of u."""
+
 _MAX_GROWTH = 1e4  # |P| / |u / a0| beyond which a piece uses the augmented exponential
+_BLOCK = 128  # samples per block on an even grid
+_UNIFORM_ULPS = 8.0  # an even grid is one whose samples are t_0 + k dt to within 8 ulp
+_OUTPUTS = 5  # u, u'', y, y', y''
 
 
 @dataclass(frozen=True)
@@ -67,24 +100,17 @@ class Response:
         return self.position - self.tcp_position
 
 
-def _free_response(tau, sigma, omega, under):
-    """exp(sigma tau) * (C, S) with C = cosh(q tau), S = sinh(q tau) / q, q^2 = sigma^2 - c/m.
-
-    ``omega`` = sqrt(|sigma^2 - c/m|); ``under`` marks q imaginary (cos/sin).
-    """
-    x = omega * tau
-    decay = np.exp(sigma * tau)
-    if np.all(under):  # the usual case: only the oscillating branch
-        return decay * np.cos(x), decay * np.sin(x) / omega
-    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        c_under = decay * np.cos(x)
-        s_under = decay * np.sin(x) / omega
-        grow, shrink = np.exp((sigma + omega) * tau), np.exp((sigma - omega) * tau)
-        c_over = 0.5 * (grow + shrink)
-        s_over = np.where(
-            x > 1e-3, (grow - shrink) / (2.0 * omega), decay * tau * (1.0 + x * x / 6.0 + x**4 / 120.0)
-        )
-    return np.where(under, c_under, c_over), np.where(under, s_under, s_over)
+def _as_list(name, x, kind, what):
+    if isinstance(x, kind):
+        return [x], True
+    try:
+        items = list(x)
+    except TypeError:
+        items = []
+    if not items or not all(isinstance(item, kind) for item in items):
+        raise ValueError(f"{name} must be {what} or a non-empty sequence of them; "
+                         f"got {check._short_repr(x)}")
+    return items, False
 
 
 def _particular(u_coefficients, h, a0, a1):
@@ -119,13 +145,16 @@ def _augmented_response(x0, u_coefficients, h, tau, a0, a1):
     return out[..., 0], out[..., 1]
 
 
-def _as_list(x, kind):
-    if isinstance(x, kind):
-        return [x], True
-    x = list(x)
-    if not x or not all(isinstance(item, kind) for item in x):
-        raise ValueError(f"expected a {kind.__name__} or a non-empty sequence of them")
-    return x, False
+def _uniform_step(t: np.ndarray):
+    """dt if the sorted samples ``t`` are t_0 + k dt to within a few ulp, else None."""
+    if t.size < 2 * _BLOCK:
+        return None
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    if dt <= 0.0:
+        return None
+    model = t[0] + dt * np.arange(t.size)
+    tolerance = _UNIFORM_ULPS * _EPS * max(abs(t[0]), abs(t[-1]))
+    return dt if np.max(np.abs(t - model)) <= tolerance else None
 
 
 class ExactSolution:
@@ -133,7 +162,7 @@ class ExactSolution:
 
     Parameters
     ----------
-    trajectory : Trajectory or sequence of Trajectory
+    u : Trajectory or sequence of Trajectory
         TCP position u(t).
     plant : ElasticLoad or sequence of ElasticLoad
         The load that is really there.  A single trajectory or load is
@@ -143,7 +172,10 @@ class ExactSolution:
     -----
     The object starts at rest in equilibrium with u(b_0) (the paper's
     vanishing initial values when u(b_0) = 0).  Call the instance with times
-    to evaluate (see :meth:`__call__`).
+    to evaluate (see :meth:`__call__`); :meth:`peak_acceleration` gives the
+    exact largest |y''| over an interval where the TCP holds still and
+    :meth:`acceleration_floor` the round-off floor of y''.  The module
+    docstring states the valid inputs; others raise ``ValueError``.
 
     Examples
     --------
@@ -152,167 +184,484 @@ class ExactSolution:
     >>> response = solution([0.0, 0.4, 60.0])
     >>> response.position.round(3).tolist()
     [0.0, 0.546, 0.55]
+    >>> round(float(solution.peak_acceleration(0.4, 1.4)[0]), 2)
+    12.94
     """
 
-    def __init__(self, trajectory, plant):
-        trajectories, single_u = _as_list(trajectory, Trajectory)
-        plants, single_p = _as_list(plant, ElasticLoad)
+    def __init__(self, u, plant):
+        trajectories, single_u = _as_list("u", u, Trajectory, "a Trajectory")
+        plants, single_p = _as_list("plant", plant, ElasticLoad, "an ElasticLoad")
         if len(trajectories) != len(plants) and 1 not in (len(trajectories), len(plants)):
             raise ValueError(
-                f"got {len(trajectories)} trajectories and {len(plants)} loads; "
+                f"u and plant: got {len(trajectories)} trajectories and {len(plants)} loads; "
                 "give equally many, or one of either"
             )
         batch = max(len(trajectories), len(plants))
         trajectories = trajectories * (batch // len(trajectories))
         plants = plants * (batch // len(plants))
-        self.batched = not (single_u and single_p)
-        self.trajectories, self.plants = trajectories, plants
+        self._batched = not (single_u and single_p)
+        self._trajectories = trajectories
 
-        self.a0 = np.array([p.stiffness / p.mass for p in plants])  # c/m, 1/s^2
-        self.a1 = np.array([p.damping / p.mass for p in plants])  # d/m, 1/s
-        self.sigma = -0.5 * self.a1
-        disc = self.sigma**2 - self.a0
-        self.omega = np.sqrt(np.abs(disc))
-        self.under = disc < 0.0
+        a0 = np.array([p.stiffness / p.mass for p in plants])  # c/m, 1/s^2
+        a1 = np.array([p.damping / p.mass for p in plants])  # d/m, 1/s
+        self._a0, self._a1 = a0, a1
+        self._natural = np.sqrt(a0)
+        self._sigma = -0.5 * a1
+        disc = self._sigma**2 - a0
+        self._omega = np.sqrt(np.abs(disc))
+        self._under = disc < 0.0
+        self._r_fast = self._sigma - self._omega  # over-damped roots, the slow one by Vieta
+        self._r_slow = a0 / self._r_fast
+        _check_times("u: breakpoints", [np.max(np.abs(u.breakpoints)) for u in trajectories],
+                     self._natural)
+        _check_conditioning(trajectories)
+        self._tabulate(trajectories)
 
+    @property
+    def batched(self) -> bool:
+        """Whether a sequence was given (outputs then have a leading batch axis)."""
+        return self._batched
+
+    @property
+    def durations(self) -> np.ndarray:
+        """Arrival time T (the last breakpoint) of every row's trajectory, in s."""
+        return self._breaks[:, -1].copy()
+
+    @property
+    def time_limit(self) -> np.ndarray:
+        """Largest |t| in s each row can be evaluated at: PHASE_LIMIT / omega_n."""
+        return PHASE_LIMIT / self._natural
+
+    # -- construction ---------------------------------------------------------
+    def _tabulate(self, trajectories):
+        """Piece tables: breakpoints, output polynomials, free-response weights, error bound."""
+        batch, a0, a1 = len(trajectories), self._a0, self._a1
         pieces = max(u.coefficients.shape[0] for u in trajectories)
         n = max(1, max(u.degree for u in trajectories))  # >= 1 so P and P' have a slope term
-        # Pad every trajectory to the same number of pieces and degree: extra
-        # pieces hold the goal (a constant), so u itself is unchanged.
-        self.breakpoints = np.empty((batch, pieces + 1))
-        self.u = np.zeros((batch, pieces, n + 1))
+        # Pad every trajectory to the same number of pieces and degree: extra pieces
+        # of length 1 s *before* b_0 hold the start, where the object rests exactly.
+        b = np.empty((batch, pieces + 1))
+        U = np.zeros((batch, pieces, n + 1))
         for i, u in enumerate(trajectories):
-            k, deg = u.coefficients.shape[0], u.degree
-            self.breakpoints[i, : k + 1] = u.breakpoints
-            self.breakpoints[i, k + 1 :] = u.duration + np.arange(1, pieces - k + 1)
-            self.u[i, :k, : deg + 1] = u.coefficients
-            self.u[i, k:, 0] = u.goal
-        self.duration = np.array([u.duration for u in trajectories])
-        self.start = self.u[:, 0, 0]
-        self.goal = np.array([u.goal for u in trajectories])
-        self.du = _derivative_coefficients(self.u, 1)
-        self.ddu = _derivative_coefficients(self.u, 2)
+            pad = pieces - u.coefficients.shape[0]
+            b[i, pad:] = u.breakpoints
+            b[i, :pad] = u.start_time - np.arange(pad, 0, -1)
+            U[i, pad:, : u.degree + 1] = u.coefficients
+            U[i, :pad, 0] = u.start
+        start, goal = U[:, 0, 0], np.array([u.goal for u in trajectories])
+        h = np.diff(b, axis=1)
+        P = _particular(U, h, a0[:, None], a1[:, None])
+        dP = derivative_coefficients(P, 1)
+        scale = np.abs(U).max(-1) / a0[:, None] + 1e-300
+        ill = np.abs(P).max(-1) > _MAX_GROWTH * scale  # (batch, pieces)
 
-        # Propagate the state (y_f, y_f') piece by piece.
-        h = np.diff(self.breakpoints, axis=1)  # (batch, pieces)
-        self.h = h
-        self.p = _particular(self.u, h, self.a0[:, None], self.a1[:, None])
-        self.dp = _derivative_coefficients(self.p, 1)
-        scale = np.abs(self.u).max(-1) / self.a0[:, None] + 1e-300
-        self.ill = np.abs(self.p).max(-1) > _MAX_GROWTH * scale  # (batch, pieces)
-        self.x0 = np.empty((batch, pieces + 1, 2))  # state (y_f, y_f') at each piece start
-        self.z0 = np.empty((batch, pieces + 1, 2))  # homogeneous part at each piece start
-        x = np.stack([self.start / self.a0, np.zeros(batch)], axis=-1)  # at rest
+        # Propagate the state (y_f, y_f') piece by piece; the last "piece" is the hold after b_K.
+        z0 = np.empty((batch, pieces + 1, 2))  # homogeneous part at each piece start
+        x_start = np.empty((batch, pieces + 1, 2))
+        error = np.zeros(batch)  # bound on the state's round-off, energy norm (see floor)
+        gamma = (n + 4) * _EPS
+        w = self._natural
+        x = np.stack([start / a0, np.zeros(batch)], axis=-1)  # at rest
         for k in range(pieces):
-            self.x0[:, k] = x
-            z = x - np.stack([self.p[:, k, 0], self.p[:, k, 1] / h[:, k]], axis=-1)
-            self.z0[:, k] = z
-            zf, zf_dot = self._propagate(z, h[:, k], slice(None))
-            x = np.stack(
-                [self.p[:, k].sum(-1) + zf, self.dp[:, k].sum(-1) / h[:, k] + zf_dot], axis=-1
-            )
-            ill = self.ill[:, k]
-            if ill.any():
+            x_start[:, k] = x
+            z = x - np.stack([P[:, k, 0], P[:, k, 1] / h[:, k]], axis=-1)
+            z0[:, k] = z
+            zf, zf_dot = self._propagate(z, h[:, k])
+            x = np.stack([P[:, k].sum(-1) + zf, dP[:, k].sum(-1) / h[:, k] + zf_dot], axis=-1)
+            terms = (w * (np.abs(P[:, k]).sum(-1) + np.abs(z[:, 0]) + np.abs(z[:, 1]) / w)
+                     + np.abs(dP[:, k]).sum(-1) / h[:, k] + w * np.abs(z[:, 0]) + np.abs(z[:, 1]))
+            rows = ill[:, k]
+            if rows.any():
                 yf_end, dyf_end = _augmented_response(
-                    self.x0[ill, k], self.u[ill, k], h[ill, k], h[ill, k], self.a0[ill], self.a1[ill]
+                    x_start[rows, k], U[rows, k], h[rows, k], h[rows, k], a0[rows], a1[rows]
                 )
-                x[ill] = np.stack([yf_end, dyf_end], axis=-1)
-        self.x0[:, pieces] = x
-        self.z0[:, pieces] = x - np.stack([self.goal / self.a0, np.zeros(batch)], axis=-1)
+                x[rows] = np.stack([yf_end, dyf_end], axis=-1)
+                hk, uk = h[rows, k], np.abs(U[rows, k]).sum(-1)
+                terms[rows] = (w[rows] * (np.abs(x_start[rows, k, 0]) + np.abs(x[rows, 0]) + hk**2 * uk)
+                               + np.abs(x_start[rows, k, 1]) + np.abs(x[rows, 1]) + hk * uk)
+            error += gamma * terms
+        x_start[:, pieces] = x
+        z0[:, pieces] = x - np.stack([goal / a0, np.zeros(batch)], axis=-1)
+        error += gamma * (w * (np.abs(x[:, 0]) + np.abs(goal) / a0) + np.abs(x[:, 1]))
 
-    def _propagate(self, z, tau, rows):
+        # Output polynomials in s on each piece: u, u'', y = a0 P + a1 P', y', y''.
+        hold = np.ones((batch, 1))
+        h_all = np.concatenate([h, hold], axis=1)  # the hold's "s" is tau itself
+        U_all = np.concatenate([U, np.zeros((batch, 1, n + 1))], axis=1)
+        U_all[:, pieces, 0] = goal
+        y = a0[:, None, None] * np.concatenate([P, np.zeros((batch, 1, n + 1))], axis=1)
+        y[:, :pieces, :n] += a1[:, None, None] * dP / h[..., None]
+        y[:, pieces, 0] = goal  # a0 * (goal / a0), exactly
+        poly = np.zeros((batch, pieces + 1, _OUTPUTS, n + 1))
+        poly[:, :, 0] = U_all
+        for out, values, order in ((1, U_all, 2), (3, y, 1), (4, y, 2)):
+            derivative = derivative_coefficients(values, order) / h_all[..., None] ** order
+            poly[:, :, out, : derivative.shape[-1]] = derivative
+        poly[:, :, 2] = y
+        nonzero = np.abs(U_all) > 0.0
+        self._degree = np.where(nonzero.any(-1), n - np.argmax(nonzero[..., ::-1], axis=-1), 0)
+
+        # Free-response weights: y^(k) = H A^k exp(A tau) z0 = C (H A^k z0) + S (H A^k (A - sigma I) z0).
+        A = np.zeros((batch, 2, 2))
+        A[:, 0, 1], A[:, 1, 0], A[:, 1, 1] = 1.0, -a0, -a1
+        shifted = A - self._sigma[:, None, None] * np.eye(2)
+        v0 = np.einsum("bij,bpj->bpi", shifted, z0)
+        rows = [np.stack([a0, a1], axis=-1)]  # H, then H A, H A^2, H A^3
+        for _ in range(3):
+            rows.append(np.einsum("bi,bij->bj", rows[-1], A))
+        rows = np.stack(rows, axis=1)  # (batch, 4, 2)
+        free = np.stack([np.einsum("bki,bpi->bpk", rows, z0), np.einsum("bki,bpi->bpk", rows, v0)], -1)
+        self._free = np.zeros((batch, pieces + 1, _OUTPUTS, 2))
+        self._free[:, :, 2:] = free[:, :, :3]
+        self._jerk = free[:, :, 3]  # weights of y''' (C, S), for the peak search
+        accel_row = rows[:, 2]  # H A^2 in energy coordinates (omega_n y_f, y_f')
+        self._floor = np.hypot(accel_row[:, 0] / w, accel_row[:, 1]) * error
+
+        self._breaks, self._h, self._u, self._ill = b, h, U, ill
+        self._x_start, self._poly = x_start, poly
+        self._start, self._goal = start, goal
+
+    def _basis(self, tau, rows):
+        """C(tau), S(tau) of the free response for batch rows ``rows`` (broadcast against tau)."""
+        sigma, omega, under = self._sigma[rows], self._omega[rows], self._under[rows]
+        if np.all(under):
+            decay, x = np.exp(sigma * tau), omega * tau
+            return decay * np.cos(x), decay * np.sin(x) / omega
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            decay, x = np.exp(sigma * tau), omega * tau
+            fast, slow = np.exp(self._r_fast[rows] * tau), np.exp(self._r_slow[rows] * tau)
+            c_over = 0.5 * (slow + fast)
+            s_over = np.where(np.abs(x) > 1e-3, (slow - fast) / (self._r_slow[rows] - self._r_fast[rows]),
+                              decay * tau * (1.0 + x * x / 6.0 + x**4 / 120.0))
+            c = np.where(under, decay * np.cos(x), c_over)
+            s = np.where(under, decay * np.sin(x) / np.where(under, omega, 1.0), s_over)
+        return c, s
+
+    def _propagate(self, z, tau, rows=slice(None)):
         """Free response exp(A tau) z for the given rows; z (..., 2)."""
-        c, s = _free_response(tau, self.sigma[rows], self.omega[rows], self.under[rows])
-        a0, a1 = self.a0[rows], self.a1[rows]
+        c, s = self._basis(tau, rows)
+        a0, a1 = self._a0[rows], self._a1[rows]
         z_pos, z_vel = z[..., 0], z[..., 1]
         pos = c * z_pos + s * (0.5 * a1 * z_pos + z_vel)
         vel = c * z_vel + s * (-a0 * z_pos - 0.5 * a1 * z_vel)
         return pos, vel
 
+    # -- evaluation -----------------------------------------------------------
     def __call__(self, t) -> Response:
-        """Evaluate at times ``t`` in s: shape (N,) shared, or (batch, N) per row."""
-        t = np.asarray(t, dtype=float)
-        batch = self.a0.size
-        t2 = np.broadcast_to(t if t.ndim == 2 else np.atleast_1d(t)[None, :], (batch, t.shape[-1] if t.ndim else 1))
-        out = np.empty((5,) + t2.shape)
-        rows_per_chunk = max(1, _CHUNK_SAMPLES // max(1, t2.shape[1]))
-        for r0 in range(0, batch, rows_per_chunk):
-            rows = slice(r0, min(batch, r0 + rows_per_chunk))
-            out[:, rows] = self._evaluate(t2[rows], rows)
-        t_out = t2 if (self.batched or t.ndim == 2) else t2[0]
-        if not self.batched and t.ndim < 2:
+        """Evaluate at times ``t`` in s: shape (N,) shared, or (batch, N) per row.
+
+        Samples on an evenly spaced grid (t_0 + k dt to within 8 ulp, e.g.
+        ``np.arange`` or ``np.linspace``) are evaluated at t_0 + k dt.
+        """
+        t = check.real_array("t", t, "s")
+        batch = self._a0.size
+        if t.ndim > 2 or (t.ndim == 2 and t.shape[0] != batch):
+            raise ValueError(f"t must have shape (N,) or ({batch}, N); got {t.shape}")
+        t2 = t.reshape(1, -1) if t.ndim < 2 else t
+        check.sample_count("t", batch * t2.shape[1], f"samples ({batch} x {t2.shape[1]})")
+        _check_times("t", np.max(np.abs(t2), axis=1, initial=0.0), self._natural)
+        out = np.empty((_OUTPUTS, batch, t2.shape[1]))
+        shared = t2.shape[0] == 1
+        prepared = self._prepare(t2[0]) if shared else None
+        for i in range(batch):
+            times, order, step = prepared if shared else self._prepare(t2[i])
+            row = out[:, i] if order is None else np.empty((_OUTPUTS, times.size))
+            bounds = np.searchsorted(times, self._breaks[i], side="left")
+            self._fill_row(row, i, times, bounds, step)
+            if order is not None:
+                out[:, i, order] = row
+        t_out = np.broadcast_to(t2, (batch, t2.shape[1])) if (self._batched or t.ndim == 2) else t2[0]
+        if not self._batched and t.ndim < 2:
             out = out[:, 0]
             if t.ndim == 0:
                 out, t_out = out[:, 0], t
         return Response(t_out, *out)
 
-    def _piece(self, j, tau, g, inside):
-        """u, u', u'', y_f, y_f' on piece ``j`` at local times ``tau`` for rows ``g``.
+    @staticmethod
+    def _prepare(times):
+        """(sorted times, the sorting permutation or None, the grid step or None)."""
+        if times.size > 1 and np.any(times[1:] < times[:-1]):
+            order = np.argsort(times, kind="stable")
+            return times[order], order, None
+        return times, None, _uniform_step(times)
 
-        j = -1 is the rest before the move, j = pieces the hold after arrival.
-        ``g`` holds batch-row indices broadcastable against ``tau``; ``inside``
-        marks the samples that really lie on the piece.
-        """
-        zero = np.zeros(np.broadcast(tau, g).shape)
-        if j == -1:
-            start = self.start[g] + zero
-            return start, zero, zero, start / self.a0[g], zero
-        zf, zf_dot = self._propagate(self.z0[g, j], tau, g)
-        if j == self.h.shape[1]:
-            goal = self.goal[g]
-            return goal + zero, zero, zero, goal / self.a0[g] + zf, zf_dot
-        h = self.h[g, j]
-        s = tau / h
-        yf = _horner(self.p[g, j], s) + zf
-        dyf = _horner(self.dp[g, j], s) / h + zf_dot
-        ill = np.broadcast_to(self.ill[g, j], yf.shape) & inside
-        if ill.any():
-            gi, ti, hi = (np.broadcast_to(x, yf.shape)[ill] for x in (g, tau, h))
-            yf[ill], dyf[ill] = _augmented_response(
-                self.x0[gi, j], self.u[gi, j], hi, ti, self.a0[gi], self.a1[gi]
-            )
-        u = _horner(self.u[g, j], s)
-        du = _horner(self.du[g, j], s) / h
-        ddu = _horner(self.ddu[g, j], s) / h**2
-        return u, du, ddu, yf, dyf
-
-    def _evaluate(self, t, rows):
-        b = self.breakpoints[rows]
-        pieces = b.shape[1] - 1
-        k = np.full(t.shape, -1, dtype=int)
-        for j in range(pieces + 1):
-            k += t >= b[:, j : j + 1]
-        g = np.arange(self.a0.size)[rows][:, None]
-        state = np.empty((5,) + t.shape)  # u, u', u'', y_f, y_f'
-        # Few pieces: evaluate each piece on the whole block and keep its samples
-        # (no gathers).  Many pieces (a raw step profile): gather each piece's samples.
-        whole_block = pieces <= 3
-        for j in range(-1, pieces + 1):
-            inside = k == j
-            if not inside.any():
+    def _fill_row(self, out, i, times, bounds, step):
+        """Write the outputs (5, N) of row ``i`` at sorted ``times``; pieces start at ``bounds``."""
+        before = slice(0, bounds[0])
+        out[:, before] = 0.0
+        out[0, before] = out[2, before] = self._start[i]
+        ends = np.append(bounds[1:], times.size)
+        in_block = None
+        if step is not None and self._under[i]:
+            in_block = np.exp(complex(self._sigma[i], self._omega[i]) * step * np.arange(_BLOCK))
+        for j, (lo, hi) in enumerate(zip(bounds, ends)):
+            if hi <= lo:
                 continue
-            if whole_block:
-                columns = np.flatnonzero(inside.any(axis=0))
-                cols = slice(columns[0], columns[-1] + 1)  # the block's columns on this piece
-                tau = t[:, cols] - (b[:, j : j + 1] if j >= 0 else 0.0)
-                with np.errstate(all="ignore"):  # samples off the piece may overflow; dropped
-                    values = self._piece(j, tau, g, inside[:, cols])
-                for out, value in zip(state[:, :, cols], values):
-                    np.copyto(out, value, where=inside[:, cols])
+            segment = out[:, lo:hi]
+            if j < self._h.shape[1] and self._ill[i, j]:
+                self._fill_ill(segment, i, j, times[lo:hi] - self._breaks[i, j])
+            elif in_block is not None and hi - lo >= 2 * _BLOCK:
+                self._fill_even(out, i, j, lo, hi, times[lo] - self._breaks[i, j], step, in_block)
             else:
-                rr, cc = np.nonzero(inside)
-                tau = t[rr, cc] - (b[rr, j] if j >= 0 else 0.0)
-                values = self._piece(j, tau, g[rr, 0], np.ones(rr.size, dtype=bool))
-                for out, value in zip(state, values):
-                    out[rr, cc] = value
-        u, du, ddu, yf, dyf = state
-        a0, a1 = self.a0[rows][:, None], self.a1[rows][:, None]
+                self._fill_direct(segment, i, j, times[lo:hi] - self._breaks[i, j])
+
+    def _weights(self, i, j):
+        """(5, d + 3) weights of the features s^0..s^d, C, S on piece j of row i."""
+        d = self._degree[i, j]
+        return np.concatenate([self._poly[i, j, :, : d + 1], self._free[i, j]], axis=1), d
+
+    def _piece_length(self, i, j):
+        return self._h[i, j] if j < self._h.shape[1] else 1.0
+
+    def _fill_direct(self, segment, i, j, tau):
+        weights, d = self._weights(i, j)
+        features = np.empty((d + 3, tau.size))
+        features[: d + 1] = _powers(tau / self._piece_length(i, j), d)
+        features[d + 1], features[d + 2] = self._basis(tau, i)
+        np.matmul(weights, features, out=segment)
+
+    def _fill_even(self, out, i, j, lo, hi, tau0, step, in_block):
+        """Samples lo:hi of ``out`` (5, N), row i, piece j, on an even grid of ``step`` from tau0.
+
+        The r-th sample of the q-th block of _BLOCK samples sits at tau = Theta_q + phi_r,
+        phi_r = r step; ``in_block`` holds exp(lambda phi_r).  Each output is then the
+        matrix product of per-block weights (the polynomial's Taylor coefficients at
+        Theta_q, and K exp(lambda Theta_q)) with per-sample features (powers of phi_r / h,
+        exp(lambda phi_r)): one BLAS call writes a whole output of the piece.
+        """
+        count = hi - lo
+        blocks, full = -(-count // _BLOCK), count // _BLOCK
+        h = self._piece_length(i, j)
+        weights, d = self._weights(i, j)
+        theta = tau0 + (_BLOCK * step) * np.arange(blocks)
+        # Features (rows of ``right``): Re, Im of exp(lambda phi_r), then (phi_r / h)^0..d.
+        left = np.empty((_OUTPUTS, blocks, d + 3))
+        k = weights[:, d + 1] - 1j * weights[:, d + 2] / self._omega[i]  # K = alpha - i beta / omega
+        kb = k[:, None] * np.exp(complex(self._sigma[i], self._omega[i]) * theta)[None, :]
+        left[:, :, 0], left[:, :, 1] = kb.real, -kb.imag
+        if d == 0:
+            left[:, :, 2] = weights[:, :1]
+        else:  # Taylor coefficients sum_j Q_(m+j) C(m+j, m) s_q^j of every output at s_q
+            powers = np.vander(theta / h, d + 1, increasing=True)  # (blocks, d + 1)
+            index, binomial = _taylor_shift(d)
+            shifted = (weights[:, index] * binomial).reshape(_OUTPUTS * (d + 1), d + 1)  # (5 m, j)
+            left[:, :, 2:] = (shifted @ powers.T).reshape(_OUTPUTS, d + 1, blocks).transpose(0, 2, 1)
+        right = np.empty((d + 3, _BLOCK))
+        right[0], right[1] = in_block.real, in_block.imag
+        right[2:] = _powers(step * np.arange(_BLOCK) / h, d)
+        if full:
+            view = out[:, lo : lo + full * _BLOCK].reshape(_OUTPUTS, full, _BLOCK)
+            # u, u'' have no free part, u'', y', y'' lower degrees: each output uses its features only.
+            for o, (first, stop) in enumerate(_even_features(d)):
+                if stop - first == 1 and first == 2:  # a constant (u on a hold)
+                    view[o] = weights[o, 0]
+                elif stop <= first:  # identically zero (u'' on a hold)
+                    view[o] = 0.0
+                else:
+                    np.matmul(left[o, :full, first:stop], right[first:stop], out=view[o])
+        tail = count - full * _BLOCK
+        if tail:
+            out[:, lo + full * _BLOCK : hi] = left[:, full] @ right[:, :tail]
+
+    def _fill_ill(self, segment, i, j, tau):
+        """A piece whose particular solution is ill-conditioned: the augmented exponential."""
+        a0, a1, h = self._a0[i], self._a1[i], self._h[i, j]
+        n = tau.size
+        yf, dyf = _augmented_response(np.broadcast_to(self._x_start[i, j], (n, 2)),
+                                      np.broadcast_to(self._u[i, j], (n,) + self._u[i, j].shape),
+                                      np.full(n, h), tau, np.full(n, a0), np.full(n, a1))
+        s = tau / h
+        u = horner(self._u[i, j], s)
+        du = horner(derivative_coefficients(self._u[i, j], 1), s) / h
+        ddu = horner(derivative_coefficients(self._u[i, j], 2), s) / h**2
         ddyf = u - a1 * dyf - a0 * yf
         dddyf = du - a1 * ddyf - a0 * dyf
-        y = a0 * yf + a1 * dyf
-        dy = a0 * dyf + a1 * ddyf
-        ddy = a0 * ddyf + a1 * dddyf
-        return np.stack([u, ddu, y, dy, ddy])
+        segment[0], segment[1] = u, ddu
+        segment[2] = a0 * yf + a1 * dyf
+        segment[3] = a0 * dyf + a1 * ddyf
+        segment[4] = a0 * ddyf + a1 * dddyf
+
+    # -- peak and floor -------------------------------------------------------
+    def peak_acceleration(self, start, stop) -> np.ndarray:
+        """Exact max |y''| over [start, stop] for every row, in m/s^2, where the TCP holds still.
+
+        On a piece where u is constant (after arrival, say) y'' is a free
+        response alpha C(tau) + beta S(tau); its largest magnitude over an
+        interval is at an end or at the first stationary point inside (a
+        damped oscillation's extrema shrink), found in closed form when
+        under-damped and by bisection of y''' (which changes sign at most
+        once) otherwise.  Left limits at the pieces' ends count (the sup).
+
+        Parameters
+        ----------
+        start, stop : float or array_like (batch,)
+            Interval in s, start <= stop; u must be constant on it.
+
+        Returns
+        -------
+        ndarray, shape (batch,)
+        """
+        batch = self._a0.size
+        start = np.broadcast_to(check.real_array("start", start, "s"), (batch,)).astype(float)
+        stop = np.broadcast_to(check.real_array("stop", stop, "s"), (batch,)).astype(float)
+        if np.any(stop < start):
+            raise ValueError(f"stop must be >= start; got start={start.tolist()}, stop={stop.tolist()}")
+        _check_times("start and stop", np.maximum(np.abs(start), np.abs(stop)), self._natural)
+        b = self._breaks
+        right = np.concatenate([b[:, 1:], np.full((batch, 1), np.inf)], axis=1)
+        lo = np.maximum(start[:, None], b)
+        hi = np.minimum(stop[:, None], right)
+        used = (lo <= hi) & (lo < right)
+        moving = used & (self._degree > 0)
+        if moving.any():
+            row, piece = np.argwhere(moving)[0]
+            raise ValueError(
+                f"peak_acceleration needs u constant on [start, stop]; the TCP moves on "
+                f"[{b[row, piece]:g}, {right[row, piece]:g}] s inside [{start[row]:g}, {stop[row]:g}] s "
+                f"(row {row}); use an interval after arrival"
+            )
+        rows, pieces = np.nonzero(used)
+        tau_a = lo[rows, pieces] - b[rows, pieces]
+        tau_b = hi[rows, pieces] - b[rows, pieces]
+        alpha, beta = self._free[rows, pieces, 4, 0], self._free[rows, pieces, 4, 1]
+        jerk = self._jerk[rows, pieces]
+
+        def accel(tau):
+            c, s = self._basis(tau, rows)
+            return np.abs(alpha * c + beta * s)
+
+        def jerk_at(tau):
+            c, s = self._basis(tau, rows)
+            return jerk[:, 0] * c + jerk[:, 1] * s
+
+        best = np.maximum(accel(tau_a), accel(tau_b))
+        stationary = self._stationary(rows, tau_a, tau_b, jerk, jerk_at)
+        inside = np.isfinite(stationary)
+        best[inside] = np.maximum(best[inside], accel(np.where(inside, stationary, tau_a))[inside])
+        peak = np.zeros(batch)  # before the move (and where no piece is used) y'' = 0
+        np.maximum.at(peak, rows, best)
+        return peak
+
+    def _stationary(self, rows, tau_a, tau_b, jerk, jerk_at):
+        """The first zero of y''' in [tau_a, tau_b] (NaN if none) for each (row, piece)."""
+        under = self._under[rows]
+        omega = self._omega[rows]
+        result = np.full(tau_a.shape, np.nan)
+        # Under-damped: y''' = e^(sigma tau) (a cos x + b sin x), x = omega tau, zeros at
+        # x = phi + pi/2 + k pi with phi = atan2(b, a).
+        a, b_ = jerk[:, 0], jerk[:, 1] / np.where(under, omega, 1.0)
+        phase = np.arctan2(b_, a) + 0.5 * np.pi
+        with np.errstate(invalid="ignore", divide="ignore"):
+            x = phase + np.pi * np.ceil((omega * tau_a - phase) / np.pi)
+            tau = np.clip(x / omega, tau_a, tau_b)
+        hit = under & (x / np.where(under, omega, 1.0) <= tau_b) & ((a != 0.0) | (b_ != 0.0))
+        result[hit] = tau[hit]
+        # Otherwise y''' is a sum of two real exponentials (or (a + b tau) e^(sigma tau)):
+        # at most one sign change, found by bisection.
+        over = ~under
+        if over.any():
+            left, right = tau_a.copy(), tau_b.copy()
+            g_left = jerk_at(left)
+            change = over & (np.sign(g_left) * np.sign(jerk_at(right)) < 0)
+            for _ in range(200):
+                if not change.any():
+                    break
+                mid = 0.5 * (left + right)
+                g_mid = jerk_at(mid)
+                same = np.sign(g_mid) == np.sign(g_left)
+                left, g_left = np.where(same, mid, left), np.where(same, g_mid, g_left)
+                right = np.where(same, right, mid)
+                if np.all((right - left)[change] <= 4 * _EPS * np.maximum(np.abs(right), 1e-300)[change]):
+                    break
+            result[change] = 0.5 * (left + right)[change]
+        return result
+
+    def acceleration_floor(self) -> np.ndarray:
+        """Round-off floor of the computed y'' for every row, in m/s^2 (shape (batch,)).
+
+        Every piece ends in a state (y_f, y_f') summed from terms whose
+        magnitudes are known: the particular solution's coefficients
+        sum |p_k| (and sum k |p_k| / h for the rate), the free response, or
+        the augmented exponential's inputs.  Each such sum carries at most
+        (n + 4) eps times its terms' magnitudes (Horner's bound and a few
+        operations more).  In the energy norm |(omega_n y_f, y_f')| the free
+        motion never grows (the damper only removes energy), so these errors
+        add up over the pieces at most.  y'' = H A^2 x then turns a state
+        error e into at most |H A^2| e (H A^2 in energy coordinates; omega_n^3 e
+        without damping).  A computed y'' below this floor -- for example the
+        residual of an exact design, whose true value is 0 -- is round-off,
+        not a result.
+
+        Examples
+        --------
+        >>> from elastolab.trajectory import rest_to_rest
+        >>> floor = ExactSolution(rest_to_rest(0.55, 0.4), ElasticLoad()).acceleration_floor()
+        >>> bool(1e-10 < floor[0] < 1e-7)
+        True
+        """
+        return self._floor.copy()
+
+
+def _powers(s, degree):
+    """Rows s^0 .. s^degree of the samples ``s`` (1-D)."""
+    out = np.empty((degree + 1, s.size))
+    out[0] = 1.0
+    for k in range(1, degree + 1):
+        np.multiply(out[k - 1], s, out=out[k])
+    return out
+
+
+@functools.lru_cache(maxsize=None)
+def _even_features(degree):
+    """[first, stop) of the even-grid features (Re, Im, powers 0..degree) each output uses."""
+    powers = (degree, degree - 2, degree, degree - 1, degree - 2)  # u, u'', y, y', y''
+    return tuple((0 if o >= 2 else 2, 2 + max(p, -1) + 1) for o, p in enumerate(powers))
+
+
+@functools.lru_cache(maxsize=None)
+def _taylor_shift(degree):
+    """Index k = m + j (clipped) and weight C(m + j, m) (0 where m + j > degree), shape (m, j).
+
+    The m-th Taylor coefficient of sum_k Q_k s^k at s_q is sum_j Q_(m+j) C(m+j, m) s_q^j.
+    """
+    m, j = np.meshgrid(np.arange(degree + 1), np.arange(degree + 1), indexing="ij")
+    binomial = np.array([[math.comb(a + b, a) if a + b <= degree else 0 for b in range(degree + 1)]
+                         for a in range(degree + 1)], dtype=float)
+    return np.minimum(m + j, degree), binomial
+
+
+def _check_times(name, largest, natural):
+    """Refuse times whose float64 resolution cannot follow the oscillation (omega_n |t| > limit).
+
+    ``largest`` is the largest |t| of every row (or one for all rows).
+    """
+    worst = np.broadcast_to(np.asarray(largest, dtype=float), natural.shape) * natural
+    if np.any(worst > PHASE_LIMIT):
+        i = int(np.argmax(worst))
+        raise ValueError(
+            f"{name} must satisfy omega_n |t| <= {PHASE_LIMIT:.3g} rad (|t| <= {PHASE_LIMIT / natural[i]:.3g} s "
+            f"for omega_n = {natural[i]:.4g} rad/s: float64 times must resolve the oscillation to 1e-6 rad); "
+            f"got |t| up to {worst[i] / natural[i]:.6g} s"
+        )
+
+
+def _check_conditioning(trajectories):
+    """Refuse pieces whose polynomial evaluation loses more than CONDITION_LIMIT of their size."""
+    for index, u in enumerate(trajectories):
+        c = u.coefficients
+        magnitude = np.abs(c).sum(axis=1)
+        size = np.maximum(np.abs(c[:, 0]), np.abs(c.sum(axis=1)))
+        size = np.maximum(size, np.max(size))  # relative to the profile's own size
+        loss = 2 * max(u.degree, 1) * _EPS * magnitude / np.maximum(size, 1e-300)
+        if np.any(loss > CONDITION_LIMIT):
+            k = int(np.argmax(loss))
+            raise ValueError(
+                f"u{'' if len(trajectories) == 1 else f'[{index}]'} cannot be evaluated in float64: "
+                f"piece {k}'s coefficients sum to {magnitude[k]:.3g} in magnitude against values of "
+                f"{size[k]:.3g} m at the piece ends, a round-off of up to {loss[k]:.2g} of its size "
+                f"(allowed: {CONDITION_LIMIT:g}); a flatness design of a move much shorter than the "
+                "load's period gives such a profile"
+            )
 
 
 def simulate(u, plant, t=None) -> Response:
@@ -325,13 +674,20 @@ def simulate(u, plant, t=None) -> Response:
     plant : ElasticLoad or sequence of ElasticLoad
         The real load(s); one of ``u``/``plant`` may be a single item.
     t : array_like, optional
-        Sample times in s.  Default: 0 to T + 1 s every 0.1 ms (of the first
-        trajectory).
+        Sample times in s, finite, with omega_n |t| <= :data:`PHASE_LIMIT`;
+        at most ``SAMPLE_BUDGET`` (3e7) samples in all.  Default: 0 to T + 1 s
+        every 0.1 ms (of the first trajectory).
 
     Returns
     -------
     Response
         Arrays of shape (N,), or (batch, N) when a sequence was given.
+
+    Raises
+    ------
+    ValueError
+        For anything outside the ranges above or in the module docstring,
+        naming the parameter.
 
     Examples
     --------
@@ -342,5 +698,5 @@ def simulate(u, plant, t=None) -> Response:
     """
     solution = ExactSolution(u, plant)
     if t is None:
-        t = solution.trajectories[0].sample_times(after=1.0, step=1e-4)
+        t = solution._trajectories[0].sample_times(after=1.0, step=1e-4)
     return solution(t)

@@ -37,7 +37,9 @@ import numpy as np
 from . import _validation as check
 from ._tables import Table
 from .load import TESTBED, ElasticLoad
-from .trajectory import Trajectory, _derivative_coefficients, _horner
+from .polynomials import derivative_coefficients as _derivative_coefficients
+from .polynomials import horner as _horner
+from .trajectory import Trajectory
 
 __all__ = ["Testbed", "Measurement", "EFFECTS", "IDEAL", "VIRTUAL_TESTBED", "servo_step_response"]
 

@@ -15,26 +15,31 @@ import math
 import numpy as np
 
 from . import _validation as check
+from .polynomials import derivative_coefficients, horner
 
-__all__ = ["Trajectory", "rest_to_rest", "rest_to_rest_shape"]
+__all__ = ["Trajectory", "rest_to_rest", "rest_to_rest_shape", "MAX_DEGREE"]
 
+MAX_DEGREE = 19
+"""Highest degree of :func:`rest_to_rest_shape`.
 
-def _derivative_coefficients(coefficients: np.ndarray, order: int) -> np.ndarray:
-    """Coefficients (ascending, last axis) of the ``order``-th derivative in s."""
-    c = np.asarray(coefficients, dtype=float)
-    for _ in range(order):
-        if c.shape[-1] == 1:
-            return np.zeros_like(c)
-        c = c[..., 1:] * np.arange(1, c.shape[-1])
-    return c
+Its coefficients are exact integers, but evaluating them in float64 on
+[0, 1] loses up to 2 n eps sum |beta_k| (Horner's bound): 2.8e-7 of the
+distance for degree 19 (sum |beta_k| = 3.3e7), 2.3e-6 for degree 21 and 2e-3
+for degree 41 (whose coefficients no longer even fit into 53 bits).  Up to 19
+the profile is exact to better than 1e-6 of the distance.
+"""
 
+DURATION_RANGE = (1e-6, 1e6)
+"""Motion times T (s) :func:`rest_to_rest` accepts.
 
-def _horner(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """Evaluate polynomials with ascending ``coefficients`` (..., n+1) at ``s`` (...)."""
-    value = np.array(coefficients[..., -1], dtype=float)
-    for j in range(coefficients.shape[-1] - 2, -1, -1):
-        value = value * s + coefficients[..., j]
-    return value
+With |distance|, |start| <= 1e6 m and degree <= 19 every derivative
+D beta^(j)(t/T) / T^j (up to 1e145 in magnitude) and its products with a
+load's rates (see :class:`~elastolab.ElasticLoad`) stay finite in float64.
+Whether T suits a particular load is checked where both meet (the simulator).
+"""
+
+POSITION_LIMIT = 1e6
+"""Largest |distance| and |start| (m) :func:`rest_to_rest` accepts."""
 
 
 class Trajectory:
@@ -64,18 +69,18 @@ class Trajectory:
     """
 
     def __init__(self, breakpoints, coefficients, name: str = ""):
-        b = np.asarray(breakpoints, dtype=float)
-        c = np.atleast_2d(np.asarray(coefficients, dtype=float))
+        b = check.real_array("breakpoints", breakpoints, "s")
+        c = np.atleast_2d(check.real_array("coefficients", coefficients, "m"))
         if b.ndim != 1 or b.size < 2:
             raise ValueError(f"breakpoints must be a 1-D array of >= 2 times; got shape {b.shape}")
-        if c.shape[0] != b.size - 1:
+        if c.ndim != 2 or c.shape[0] != b.size - 1:
             raise ValueError(
-                f"coefficients must have one row per piece ({b.size - 1}); got {c.shape[0]}"
+                f"coefficients must have one row per piece ({b.size - 1}); got shape {c.shape}"
             )
-        if not (np.all(np.isfinite(b)) and np.all(np.isfinite(c))):
-            raise ValueError("breakpoints and coefficients must be finite (no NaN or inf)")
         if np.any(np.diff(b) <= 0.0):
             raise ValueError("breakpoints must be strictly increasing")
+        if not isinstance(name, str):
+            raise ValueError(f"name must be a str; got {name!r}")
         self.breakpoints = b
         self.coefficients = c
         self.name = name
@@ -117,13 +122,13 @@ class Trajectory:
     def __call__(self, t, derivative: int = 0) -> np.ndarray:
         """The ``derivative``-th time derivative at times ``t`` (m, m/s, m/s^2, ...)."""
         check.integer_at_least("derivative", derivative, 0)
-        t = np.asarray(t, dtype=float)
+        t = check.real_array("t", t, "s")
         b = self.breakpoints
         k = np.clip(np.searchsorted(b, t, side="right") - 1, 0, b.size - 2)
         h = self.piece_lengths[k]
         s = (t - b[k]) / h
-        coefficients = _derivative_coefficients(self.coefficients, derivative)
-        value = _horner(coefficients[k], s) / h**derivative
+        coefficients = derivative_coefficients(self.coefficients, derivative)
+        value = horner(coefficients[k], s) / h**derivative
         before, after = t < b[0], t >= b[-1]
         if derivative == 0:
             return np.where(before, self.start, np.where(after, self.goal, value))
@@ -147,7 +152,7 @@ class Trajectory:
         >>> fine.coefficients.round(6).tolist(), float(fine(1.0))
         ([[0.0, 0.25], [0.25, 0.75]], 0.5)
         """
-        b = np.asarray(breakpoints, dtype=float)
+        b = check.real_array("breakpoints", breakpoints, "s")
         if b.ndim != 1 or b.size < 2 or b[0] != self.start_time or b[-1] != self.duration:
             raise ValueError(
                 f"breakpoints must be a 1-D array from {self.start_time:g} to {self.duration:g} s"
@@ -169,7 +174,7 @@ class Trajectory:
         check.non_negative("after", after, "s")
         check.positive("step", step, "s")
         end = self.duration + after
-        n = int(math.ceil((end - self.start_time) / step)) + 1
+        n = check.sample_count("sample_times", math.ceil((end - self.start_time) / step) + 1)
         return np.linspace(self.start_time, end, n)
 
     def __repr__(self) -> str:
@@ -187,16 +192,18 @@ def rest_to_rest_shape(degree: int = 9) -> np.ndarray:
     beta(1) = 1 and derivatives 1..r zero at s = 0 and s = 1.  For degree 9:
     126 s^5 - 420 s^6 + 540 s^7 - 315 s^8 + 70 s^9.  It equals the regularised
     incomplete beta function I_s(r + 1, r + 1); the integer coefficients are
-    exact.
+    exact; ``degree`` must be odd and at most :data:`MAX_DEGREE` (19), where
+    their float64 evaluation is still exact to 1e-6.
 
     Examples
     --------
     >>> rest_to_rest_shape(5).round(6).tolist()
     [0.0, 0.0, 0.0, 10.0, -15.0, 6.0]
     """
-    degree = check.integer_at_least("degree", degree, 1)
+    degree = check.integer_in_range("degree", degree, 1, MAX_DEGREE,
+                                    "odd; beyond 19 round-off exceeds 1e-6 of the distance")
     if degree % 2 == 0:
-        raise ValueError(f"degree must be an odd integer >= 1; got {degree}")
+        raise ValueError(f"degree must be an odd integer in [1, {MAX_DEGREE}]; got {degree}")
     r = (degree - 1) // 2
     # beta(s) = s^(r+1) * sum_k C(r+k, k) (1-s)^k, expanded in exact integers.
     coefficients = [0] * (degree + 1)
@@ -212,14 +219,21 @@ def rest_to_rest(distance: float, duration: float, degree: int = 9, start: float
     Parameters
     ----------
     distance : float
-        Travel in m (any finite value; negative moves backwards).
+        Travel in m, |distance| <= 1e6 (negative moves backwards).
     duration : float
-        Motion time T in s, > 0.
+        Motion time T in s, in [1e-6, 1e6] (see :data:`DURATION_RANGE`).
     degree : int, optional
-        Odd polynomial degree 2 r + 1; derivatives 1..r vanish at t = 0 and T.
-        The paper uses 9 (velocity to snap zero at both ends).
+        Odd polynomial degree 2 r + 1 in [1, 19] (see :data:`MAX_DEGREE`);
+        derivatives 1..r vanish at t = 0 and T.  The paper uses 9 (velocity
+        to snap zero at both ends).
     start : float, optional
-        Start position in m.
+        Start position in m, |start| <= 1e6.
+
+    Raises
+    ------
+    ValueError
+        For a value outside these ranges, naming the parameter, its range and
+        the value; ``bool`` and strings are not numbers.
 
     Examples
     --------
@@ -227,9 +241,10 @@ def rest_to_rest(distance: float, duration: float, degree: int = 9, start: float
     >>> [round(float(ref(t)), 6) for t in (0.0, 0.2, 0.4, 1.0)]
     [0.0, 0.275, 0.55, 0.55]
     """
-    distance = check.finite("distance", distance, "m")
-    duration = check.positive("duration", duration, "s")
-    start = check.finite("start", start, "m")
+    distance = check.in_range("distance", distance, -POSITION_LIMIT, POSITION_LIMIT, "m")
+    duration = check.in_range("duration", duration, *DURATION_RANGE, "s",
+                              "every derivative up to order 19 stays finite")
+    start = check.in_range("start", start, -POSITION_LIMIT, POSITION_LIMIT, "m")
     coefficients = distance * rest_to_rest_shape(degree)
     coefficients[0] += start
     return Trajectory([0.0, duration], coefficients[None, :], name="reference")
