@@ -23,7 +23,7 @@ from .flatness import (
     tcp_from_flat_output,
 )
 from .load import TESTBED, ElasticLoad
-from .metrics import reduction, residual_acceleration, undamped_residual
+from .metrics import reduction, residual_acceleration, residual_floor, undamped_residual
 from .simulator import ExactSolution, Response, simulate
 from .trajectory import Trajectory, rest_to_rest
 
@@ -46,6 +46,7 @@ __all__ = [
     "tcp_from_flat_output",
     "object_from_flat_output",
     "residual_acceleration",
+    "residual_floor",
     "reduction",
     "undamped_residual",
 ]

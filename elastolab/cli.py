@@ -13,7 +13,7 @@ from . import experiments
 from .design import METHODS, design
 from .dqn.command import add_train_command
 from .load import ElasticLoad
-from .metrics import reduction, residual_acceleration
+from .metrics import reduction, residual_acceleration, residual_floor
 from .trajectory import rest_to_rest
 
 __all__ = ["main", "build_parser"]
@@ -57,11 +57,17 @@ def _residual(args) -> dict:
     u = design(args.method, reference, believed)
     value = residual_acceleration(u, plant=plant, window=args.window)
     baseline = residual_acceleration(reference, plant=plant, window=args.window)
+    floor, solid_floor = residual_floor(u, plant), residual_floor(reference, plant)
+    below, solid_below = value <= floor, baseline <= solid_floor
     return {
         "method": args.method,
         "residual_acceleration": value,
+        "floor": floor,
+        "below_floor": below,
         "solid_residual_acceleration": baseline,
-        "reduction": reduction(value, baseline),
+        "solid_floor": solid_floor,
+        "solid_below_floor": solid_below,
+        "reduction": None if (below or solid_below) else reduction(value, baseline),
         "duration": reference.duration,
         "distance": args.distance,
         "window": args.window,
@@ -73,11 +79,18 @@ def _residual(args) -> dict:
 
 
 def _print_residual(result: dict) -> None:
+    def value(key, below):
+        if result[below]:
+            floor = result["floor" if key == "residual_acceleration" else "solid_floor"]
+            return f"below the numerical floor ({floor:.2g} m/s^2)"
+        return f"{result[key]:.4g} m/s^2"
+
+    ratio = ("no reduction stated: a residual is below the numerical floor" if result["reduction"] is None
+             else f"reduction {100 * result['reduction']:.1f} %")
     print(
-        f"{result['method']}: residual acceleration {result['residual_acceleration']:.4g} m/s^2 "
+        f"{result['method']}: residual acceleration {value('residual_acceleration', 'below_floor')} "
         f"over {result['window']:g} s after arrival "
-        f"(solid: {result['solid_residual_acceleration']:.4g} m/s^2, "
-        f"reduction {100 * result['reduction']:.1f} %)"
+        f"(solid: {value('solid_residual_acceleration', 'solid_below_floor')}, {ratio})"
     )
 
 

@@ -698,5 +698,8 @@ def simulate(u, plant, t=None) -> Response:
     """
     solution = ExactSolution(u, plant)
     if t is None:
-        t = solution._trajectories[0].sample_times(after=1.0, step=1e-4)
+        first = solution._trajectories[0]
+        count = math.ceil((first.duration + 1.0 - first.start_time) / 1e-4) + 1
+        check.sample_count("t", count * solution.durations.size, "samples (default t: to T + 1 s every 0.1 ms)")
+        t = first.sample_times(after=1.0, step=1e-4)
     return solution(t)

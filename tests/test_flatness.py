@@ -13,25 +13,36 @@ from strategies import loads, references
 @settings(max_examples=30)
 @given(load=loads(), ref=references())
 def test_fbc_damping_brings_any_load_to_rest(load, ref):
-    """Residual below 1e-6 of solid's, or at the round-off floor.
+    """FBC damping is exact for its own load: what is left after arrival is round-off.
 
-    The floor: y'' ~ (c/m)^2 * (state error), and the state carries an
-    absolute error of a few eps times the polynomial's coefficients (~1e3 x the
-    distance / (c/m)).  So 1e-12 * (c/m) * distance; for slow moves of stiff
-    loads solid's own residual can fall below 1e-6 of that.
+    So the computed residual may not exceed the computation's floor
+    (``residual_floor``, an upper bound on the round-off of y'' derived from the
+    magnitudes the simulator sums), for any draw: no tolerance of our own.
     """
-    solid = el.residual_acceleration(ref, plant=load)
-    residual = el.residual_acceleration(el.design("fbc_damping", ref, load), plant=load)
-    floor = 1e-12 * load.natural_frequency**2 * abs(ref.goal - ref.start)
-    assert residual <= 1e-6 * solid + floor
+    u = el.design("fbc_damping", ref, load)
+    assert el.residual_acceleration(u, plant=load) <= el.residual_floor(u, load)
 
 
 @settings(max_examples=20)
 @given(load=loads(), ref=references())
 def test_fbc_is_exact_without_damping(load, ref):
+    """Without damping FBC is exact (eq. 10): its residual is round-off, below the floor."""
     undamped = el.ElasticLoad(load.mass, load.stiffness, 0.0)
-    solid = el.residual_acceleration(ref, plant=undamped)
-    assert el.residual_acceleration(el.fbc(ref, undamped), plant=undamped) <= 1e-6 * solid
+    u = el.fbc(ref, undamped)
+    assert el.residual_acceleration(u, plant=undamped) <= el.residual_floor(u, undamped)
+
+
+def test_the_draw_that_failed_ci_is_below_its_floor():
+    """ElasticLoad(0.03125, 254, 0), degree 11, 1 m in 1 s once failed "<= 1e-6 x solid".
+
+    Its residual (1.87e-9) is round-off: a slow move of a stiff load, where 1e-6
+    of solid's small residual (1.43e-3) is below what float64 resolves.
+    """
+    load = el.ElasticLoad(mass=0.03125, stiffness=254.0, damping=0.0)
+    ref = el.rest_to_rest(1.0, 1.0, degree=11)
+    u = el.fbc(ref, load)
+    residual, floor = el.residual_acceleration(u, load), el.residual_floor(u, load)
+    assert residual <= floor < 1e-3 * el.residual_acceleration(ref, load)
 
 
 def test_paper_numbers_at_the_testbed():

@@ -74,7 +74,8 @@ def test_cli_json_mass_mismatch():
 def test_cli_design_values_default_to_the_plant():
     result = json.loads(run_cli("residual", "--method", "fbc_damping", "--mass", "0.098", "--json").stdout)
     assert result["design_load"] == result["plant"]
-    assert result["residual_acceleration"] < 1e-8
+    assert result["residual_acceleration"] <= result["floor"] < 1e-7  # exact: round-off only
+    assert result["below_floor"] and result["reduction"] is None
 
 
 @pytest.mark.parametrize(
@@ -101,10 +102,69 @@ def test_cli_bad_input_exits_2_with_one_line(args, name):
 @settings(max_examples=20)
 @given(ref=references(), method=st.sampled_from(["solid", "fbc"]), mass=st.floats(0.05, 1.0))
 def test_undamped_residual_is_duhamel_closed_form(ref, method, mass):
-    """With d = 0 the swing keeps its amplitude: the simulator's residual equals the spectrum formula."""
+    """With d = 0 the swing keeps its amplitude: the simulator's residual equals the spectrum formula.
+
+    Both sides are exact up to round-off: the simulator's is bounded by its floor
+    (``residual_floor``); the quadrature (exact for the polynomial times the
+    oscillation with >= omega h + 16 nodes) sums at most ~1e3 terms no larger
+    than omega T max|u''|, so it carries at most 1e3 eps omega T max|u''|.
+    """
     plant = el.ElasticLoad(mass=mass, damping=0.0)
     u = el.design(method, ref, el.ElasticLoad())
     period = 2 * np.pi / plant.natural_frequency
     expected = el.undamped_residual(u, plant)
-    floor = 1e-12 * plant.natural_frequency**2 * abs(ref.goal - ref.start)  # round-off, as for FBC
-    assert el.residual_acceleration(u, plant, window=2 * period) == pytest.approx(expected, rel=1e-6, abs=floor)
+    largest = np.max(np.abs(u(np.linspace(0.0, u.duration, 2001), 2)))
+    quadrature = 1e3 * np.finfo(float).eps * plant.natural_frequency * u.duration * largest
+    ours = el.residual_acceleration(u, plant, window=2 * period)
+    assert abs(ours - expected) <= 1e-12 * expected + el.residual_floor(u, plant) + quadrature
+
+
+@pytest.mark.parametrize("stiffness", [702.0, 1e5, 1e6, 1e7])
+@pytest.mark.parametrize("method", ["solid", "fbc"])
+def test_floor_bounds_the_round_off_of_real_residuals(stiffness, method):
+    """Against the independent Duhamel closed form (d = 0): |ours - exact| <= floor, and the floor is
+    far below the residual where float64 resolves it (the paper's load) but not at c = 1e7 N/m."""
+    plant = el.ElasticLoad(stiffness=stiffness, damping=0.0)
+    u = el.design(method, el.rest_to_rest(0.55, 0.4), plant)
+    exact = el.undamped_residual(u, plant, nodes=400)
+    ours, floor = el.residual_acceleration(u, plant), el.residual_floor(u, plant)
+    assert abs(ours - exact) <= floor
+    if method == "solid" and stiffness <= 1e5:
+        assert floor <= 1e-2 * exact
+    if stiffness == 1e7:  # the issue's very stiff load: both residuals are round-off
+        assert ours <= floor
+
+
+def test_floor_is_tiny_against_the_paper_numbers():
+    ref = el.rest_to_rest(0.55, 0.4)
+    assert el.residual_floor(ref, el.TESTBED) < 1e-8 * el.residual_acceleration(ref, el.TESTBED)
+    u = el.design("fbc", ref, el.TESTBED)
+    assert el.residual_floor(u, el.TESTBED) < 1e-6 * el.residual_acceleration(u, el.TESTBED)
+    floors = el.residual_floor([ref, u], el.TESTBED)
+    assert floors.shape == (2,) and floors[0] == el.residual_floor(ref, el.TESTBED)
+
+
+def cli_output(capsys, *args):
+    """stdout of the command line run in this process (no interpreter start-up)."""
+    from elastolab.cli import main
+
+    assert main(list(args)) == 0
+    return capsys.readouterr().out
+
+
+def test_cli_reports_the_floor_instead_of_noise(capsys):
+    """c = 1e7 N/m: both residuals are round-off; JSON carries floors and flags, text says so."""
+    args = ["residual", "--method", "fbc", "--stiffness", "1e7"]
+    result = json.loads(cli_output(capsys, *args, "--json"))
+    assert result["below_floor"] and result["solid_below_floor"] and result["reduction"] is None
+    assert result["floor"] == pytest.approx(el.residual_floor(
+        el.design("fbc", el.rest_to_rest(0.55, 0.4), el.ElasticLoad(stiffness=1e7)), el.ElasticLoad(stiffness=1e7)))
+    text = cli_output(capsys, *args)
+    assert "below the numerical floor" in text and "%" not in text
+
+
+def test_cli_states_a_resolved_reduction(capsys):
+    result = json.loads(cli_output(capsys, "residual", "--method", "fbc", "--json"))
+    assert not result["below_floor"] and not result["solid_below_floor"]
+    assert result["reduction"] == pytest.approx(0.99, abs=0.005)
+    assert "reduction 99.0 %" in cli_output(capsys, "residual", "--method", "fbc")

@@ -1,5 +1,9 @@
 """The exact simulator against independent references (scipy's DOP853 and lsim)."""
 
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -129,3 +133,102 @@ def test_mismatched_batch_sizes_are_refused():
     ref = el.rest_to_rest(0.55, 0.4)
     with pytest.raises(ValueError, match="trajectories"):
         el.ExactSolution([ref, ref], [el.ElasticLoad()] * 3)
+
+
+def step_trajectory(height=1.0):
+    """u = 0 before t = 0 and ``height`` from t = 0 on (a jump at the second breakpoint)."""
+    return el.Trajectory([-1.0, 0.0, 1.0], [[0.0], [height]])
+
+
+@pytest.mark.parametrize("zeta", [0.0, 0.05, 0.999999, 1.0, 1.000001, 3.0, 100.0])
+def test_step_response_matches_scipy_for_every_damping_regime(zeta):
+    """Under-, critically and over-damped: y after a step in u equals scipy.signal.step of eq. (7)."""
+    m, c = 0.281, 702.0
+    load = el.ElasticLoad(m, c, 2.0 * zeta * np.sqrt(c * m))
+    t = np.linspace(0.0, 1.0, 2001)  # scipy's step starts at t[0]
+    g = load.transfer_function()
+    _, y_ref = signal.step((g.num[0][0], g.den[0][0]), T=t)
+    response = el.simulate(step_trajectory(), load, t)
+    assert_close(response.position, y_ref, 1e-9)
+    _, dy_ref = signal.impulse((g.num[0][0], g.den[0][0]), T=t)  # y' of a step = impulse response
+    assert_close(response.velocity[1:], dy_ref[1:], 1e-9)
+
+
+@pytest.mark.parametrize("design", ["solid", "fbc", "fbc_damping"])
+@pytest.mark.parametrize("load", [el.ElasticLoad(), el.ElasticLoad(0.05, 3000.0, 0.0), el.ElasticLoad(2.0, 100.0, 1.0)])
+def test_even_grid_evaluation_equals_sample_by_sample(design, load):
+    """The block-split evaluation on an even grid equals evaluating every sample on its own."""
+    u = el.design(design, el.rest_to_rest(0.55, 0.4), el.TESTBED)
+    even = np.linspace(-0.2, 2.0, 8801)
+    jittered = even + np.where(np.arange(even.size) % 2, 1e-9, 0.0)  # not even: sample by sample
+    a, b = el.simulate(u, load, even), el.simulate(u, load, jittered)
+    for name in ("tcp_position", "tcp_acceleration", "position", "velocity", "acceleration"):
+        ours, direct = getattr(a, name), getattr(b, name)
+        slope = np.max(np.abs(np.gradient(direct, even)))  # 1e-9 s of jitter moves values by this much
+        assert np.max(np.abs(ours - direct)) <= 1e-12 * np.max(np.abs(direct)) + 2e-9 * slope
+
+
+def test_unsorted_and_per_row_times():
+    u = [el.design(m, el.rest_to_rest(0.55, 0.4), el.TESTBED) for m in ("solid", "fbc")]
+    t = np.linspace(0.0, 1.5, 1001)
+    sorted_ = el.simulate(u, el.TESTBED, t)
+    order = np.random.default_rng(1).permutation(t.size)
+    shuffled = el.simulate(u, el.TESTBED, t[order])
+    assert_close(shuffled.acceleration, sorted_.acceleration[:, order], 1e-12)  # even grid vs samples
+    per_row = el.simulate(u, el.TESTBED, np.stack([t, t[::-1]]))
+    np.testing.assert_allclose(per_row.position[1], sorted_.position[1][::-1], rtol=0, atol=1e-12)
+    assert per_row.t.shape == (2, t.size)
+
+
+def test_short_high_degree_piece_uses_the_augmented_exponential():
+    """A 5 ms move of degree 9 is ill-conditioned for the polynomial particular solution."""
+    load = el.ElasticLoad(damping=2.0)
+    u = el.rest_to_rest(0.01, 0.005)
+    solution = el.ExactSolution(u, load)
+    assert solution._ill.any()  # the path under test
+    t = np.linspace(0.0, 0.05, 501)
+    ours = solution(t)
+    y, dy, ddy = dop853_reference(u, load, t)
+    assert_close(ours.position, y, 1e-9)
+    assert_close(ours.velocity, dy, 1e-8)
+    assert_close(ours.acceleration, ddy, 1e-7)
+
+
+@pytest.mark.parametrize("load", [el.ElasticLoad(), el.ElasticLoad(damping=0.0), el.ElasticLoad(1.0, 10.0, 50.0),
+                                  el.ElasticLoad(0.281, 702.0, 2 * np.sqrt(702 * 0.281))])
+@pytest.mark.parametrize("start, stop", [(0.4, 1.4), (0.55, 0.56), (3.0, 9.0), (0.4, 0.4)])
+def test_peak_acceleration_is_the_dense_grid_maximum(load, start, stop):
+    solution = el.ExactSolution(el.design("fbc", el.rest_to_rest(0.55, 0.4), el.TESTBED), load)
+    grid = np.linspace(start, stop, 400_001)
+    brute = np.max(np.abs(solution(grid).acceleration))
+    peak = solution.peak_acceleration(start, stop)[0]
+    assert peak >= brute * (1 - 1e-12) - 1e-300
+    period = 2 * np.pi / load.natural_frequency
+    jerk = max(1.0, brute) * load.natural_frequency  # |y'''| <= omega |y''| scale
+    assert peak <= brute + 0.5 * jerk * ((stop - start) / 400_000) ** 2 * load.natural_frequency + 1e-12 * period
+
+
+def test_peak_acceleration_needs_the_tcp_at_rest():
+    solution = el.ExactSolution(el.rest_to_rest(0.55, 0.4), el.TESTBED)
+    with pytest.raises(ValueError, match="u constant"):
+        solution.peak_acceleration(0.3, 1.0)
+    with pytest.raises(ValueError, match="stop must be >= start"):
+        solution.peak_acceleration(1.0, 0.5)
+
+
+def test_peak_over_a_long_window_costs_nothing_and_stays_exact():
+    """Without damping the swing keeps its amplitude: a 1e6 s window sees the same peak."""
+    load = el.ElasticLoad(damping=0.0)
+    u = el.rest_to_rest(0.55, 0.4)
+    short, long = (el.residual_acceleration(u, load, window=w) for w in (1.0, 1e6))
+    assert long == pytest.approx(short, rel=1e-9)
+    assert el.residual_acceleration(u, el.TESTBED, window=1e6) == el.residual_acceleration(u, el.TESTBED)
+
+
+def test_benchmark_smoke_mode_runs(tmp_path):
+    """benchmarks/simulator.py --smoke: the side-by-side measurement runs and agrees (no timing asserted)."""
+    script = Path(__file__).resolve().parent.parent / "benchmarks" / "simulator.py"
+    out = subprocess.run([sys.executable, str(script), "--smoke"], capture_output=True, text=True,
+                         cwd=tmp_path, timeout=300)
+    assert out.returncode == 0, out.stderr + out.stdout
+    assert "memory-bandwidth bound" in out.stdout and "speed ratio" in out.stdout
