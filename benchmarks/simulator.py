@@ -8,9 +8,11 @@ Measured side by side in one run:
   y', y'', float64) for every pair and sample once, as plain ``fill``s of
   the same buffers the simulator writes;
 * the exact simulator, ``batch`` pairs a call (each call's output, 20 MB for
-  25 pairs, is reused memory), and once with all pairs in one call (whose
-  fresh output of 5 x 8 bytes x pairs x samples first has to be paged in);
-* ``scipy.signal.lsim`` pair by pair on the same 0.1 ms grid.
+  25 pairs, is reused memory), and ``scipy.signal.lsim`` pair by pair on the
+  same 0.1 ms grid, batch after batch in turn, so both see the same load of
+  a shared machine;
+* the exact simulator once with all pairs in one call (whose fresh output of
+  5 x 8 bytes x pairs x samples first has to be paged in).
 
 Prints the times, the ratios (target: >= 200x) and the largest relative
 difference of the object position (target: <= 1e-6; lsim interpolates u
@@ -56,31 +58,32 @@ def bandwidth_bound(pairs: int, batch: int, samples: int) -> float:
     return time.perf_counter() - start
 
 
-def exact_in_batches(designs, plants, t, batch: int, positions: np.ndarray) -> float:
-    """Seconds to simulate all pairs ``batch`` at a time, keeping the positions."""
-    start = time.perf_counter()
+def interleaved(designs, plants, t, batch: int, positions: np.ndarray) -> tuple[float, float, float]:
+    """Seconds of the exact simulator and of lsim over all pairs, batch by batch, side by side.
+
+    Each batch is simulated exactly (``batch`` pairs in one call, positions kept)
+    and then by lsim pair by pair, so that both see the same machine load.
+    Returns both times and the largest relative difference of y.
+    """
+    ours, theirs, worst = 0.0, 0.0, 0.0
     for first in range(0, len(designs), batch):
         rows = slice(first, first + batch)
+        start = time.perf_counter()
         positions[rows] = el.simulate(designs[rows], plants[rows], t).position
-    return time.perf_counter() - start
+        ours += time.perf_counter() - start
+        for i in range(first, min(first + batch, len(designs))):
+            g = plants[i].transfer_function()
+            start = time.perf_counter()
+            _, y, _ = signal.lsim((g.num[0][0], g.den[0][0]), designs[i](t), t)
+            theirs += time.perf_counter() - start
+            worst = max(worst, np.max(np.abs(positions[i] - y)) / np.max(np.abs(y)))
+    return ours, theirs, worst
 
 
 def exact_in_one_call(designs, plants, t) -> tuple[float, np.ndarray]:
     start = time.perf_counter()
     response = el.simulate(designs, plants, t)
     return time.perf_counter() - start, response.position[:1].copy()
-
-
-def lsim_loop(designs, plants, t, positions: np.ndarray) -> tuple[float, float]:
-    """Seconds for lsim over all pairs, and the largest relative difference to ``positions``."""
-    worst, elapsed = 0.0, 0.0
-    for i, (u, p) in enumerate(zip(designs, plants)):
-        g = p.transfer_function()
-        start = time.perf_counter()
-        _, y, _ = signal.lsim((g.num[0][0], g.den[0][0]), u(t), t)
-        elapsed += time.perf_counter() - start
-        worst = max(worst, np.max(np.abs(positions[i] - y)) / np.max(np.abs(y)))
-    return elapsed, worst
 
 
 def main(argv=None) -> int:
@@ -98,11 +101,10 @@ def main(argv=None) -> int:
     t = np.arange(0.0, 2.0, 1e-4)  # every move ends by 1 s; 1 s of swing after
     positions = np.zeros((args.pairs, t.size))
 
-    exact_in_batches(designs[: args.batch], plants[: args.batch], t, args.batch, positions)  # warm-up
+    el.simulate(designs[: args.batch], plants[: args.batch], t)  # warm-up: imports, first buffers
     bound = bandwidth_bound(args.pairs, args.batch, t.size)
-    ours = exact_in_batches(designs, plants, t, args.batch, positions)
+    ours, lsim, worst = interleaved(designs, plants, t, args.batch, positions)
     one_call, first_row = exact_in_one_call(designs, plants, t)
-    lsim, worst = lsim_loop(designs, plants, t, positions)
     assert np.array_equal(first_row[0], positions[0]), "one call and batches must agree exactly"
 
     megabytes = OUTPUTS * 8 * args.pairs * t.size / 1e6

@@ -16,12 +16,13 @@ raw step profile), so each polynomial piece of u is solved in closed form:
   otherwise), sigma = -d / (2 m).
 
 So on every piece each output -- u, u'', y, y', y'' -- is a polynomial in the
-piece's local time s plus a C(tau) and an S(tau) term; the coefficients are
-computed once per piece, and evaluating is a small matrix product per piece.
-On an evenly spaced time grid the free response is split as
+piece's local time s plus a C(tau) and an S(tau) term; these weights are
+computed once per piece, and evaluating is one matrix product per piece of
+the weights with the features s^0..s^n, C, S, written straight into the
+preallocated output.  On an evenly spaced time grid C and S come from
 exp(lambda (Theta_q + phi_r)) = exp(lambda Theta_q) exp(lambda phi_r) over
-blocks of samples (lambda = sigma + i omega), and the polynomial is shifted to
-each block's start (Taylor), so no sample needs a cosine of its own.
+blocks of samples (lambda = sigma + i omega), so no sample needs a cosine and
+a sine of its own.
 
 Nothing is integrated numerically: the result is exact up to round-off, at any
 time, and vectorised over many (load, trajectory) pairs at once.
@@ -48,7 +49,6 @@ Valid inputs
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -214,7 +214,6 @@ class ExactSolution:
         self._r_slow = a0 / self._r_fast
         _check_times("u: breakpoints", [np.max(np.abs(u.breakpoints)) for u in trajectories],
                      self._natural)
-        _check_conditioning(trajectories)
         self._tabulate(trajectories)
 
     @property
@@ -235,32 +234,38 @@ class ExactSolution:
     # -- construction ---------------------------------------------------------
     def _tabulate(self, trajectories):
         """Piece tables: breakpoints, output polynomials, free-response weights, error bound."""
-        batch, a0, a1 = len(trajectories), self._a0, self._a1
-        pieces = max(u.coefficients.shape[0] for u in trajectories)
-        n = max(1, max(u.degree for u in trajectories))  # >= 1 so P and P' have a slope term
-        # Pad every trajectory to the same number of pieces and degree: extra pieces
-        # of length 1 s *before* b_0 hold the start, where the object rests exactly.
-        b = np.empty((batch, pieces + 1))
-        U = np.zeros((batch, pieces, n + 1))
-        for i, u in enumerate(trajectories):
-            pad = pieces - u.coefficients.shape[0]
-            b[i, pad:] = u.breakpoints
-            b[i, :pad] = u.start_time - np.arange(pad, 0, -1)
-            U[i, pad:, : u.degree + 1] = u.coefficients
-            U[i, :pad, 0] = u.start
+        b, U, degrees = _padded(trajectories)
+        _check_conditioning(U, degrees)
+        a0, a1 = self._a0, self._a1
         start, goal = U[:, 0, 0], np.array([u.goal for u in trajectories])
         h = np.diff(b, axis=1)
         P = _particular(U, h, a0[:, None], a1[:, None])
-        dP = derivative_coefficients(P, 1)
         scale = np.abs(U).max(-1) / a0[:, None] + 1e-300
         ill = np.abs(P).max(-1) > _MAX_GROWTH * scale  # (batch, pieces)
+        x_start, z0, error = self._propagate_states(U, P, h, ill, start, goal)
+        self._breaks, self._h, self._u, self._ill = b, h, U, ill
+        self._x_start, self._start, self._goal = x_start, start, goal
+        self._poly, self._degree = self._output_polynomials(U, P, h, goal)
+        self._free, self._jerk, accel_row = self._free_weights(z0)
+        # A state error e (energy norm) gives at most |H A^2| e in y'' (see acceleration_floor).
+        self._floor = np.hypot(accel_row[:, 0] / self._natural, accel_row[:, 1]) * error
 
-        # Propagate the state (y_f, y_f') piece by piece; the last "piece" is the hold after b_K.
-        z0 = np.empty((batch, pieces + 1, 2))  # homogeneous part at each piece start
+    def _propagate_states(self, U, P, h, ill, start, goal):
+        """States x = (y_f, y_f') and homogeneous parts z0 at every piece start, and the error bound.
+
+        The last "piece" is the hold after b_K.  ``error`` bounds the state's
+        round-off in the energy norm |(omega_n y_f, y_f')|: each piece adds
+        (n + 4) eps times the magnitudes it sums -- sum |p_k| and the free
+        response for y_f, sum k |p_k| / h and the free response's rate for
+        y_f' -- and the exact flow never enlarges an earlier error.
+        """
+        a0, a1, w = self._a0, self._a1, self._natural
+        batch, pieces, n = U.shape[0], U.shape[1], U.shape[2] - 1
+        dP = derivative_coefficients(P, 1)
+        z0 = np.empty((batch, pieces + 1, 2))
         x_start = np.empty((batch, pieces + 1, 2))
-        error = np.zeros(batch)  # bound on the state's round-off, energy norm (see floor)
+        error = np.zeros(batch)
         gamma = (n + 4) * _EPS
-        w = self._natural
         x = np.stack([start / a0, np.zeros(batch)], axis=-1)  # at rest
         for k in range(pieces):
             x_start[:, k] = x
@@ -268,10 +273,10 @@ class ExactSolution:
             z0[:, k] = z
             zf, zf_dot = self._propagate(z, h[:, k])
             x = np.stack([P[:, k].sum(-1) + zf, dP[:, k].sum(-1) / h[:, k] + zf_dot], axis=-1)
-            terms = (w * (np.abs(P[:, k]).sum(-1) + np.abs(z[:, 0]) + np.abs(z[:, 1]) / w)
-                     + np.abs(dP[:, k]).sum(-1) / h[:, k] + w * np.abs(z[:, 0]) + np.abs(z[:, 1]))
+            free = w * np.abs(z[:, 0]) + np.abs(z[:, 1])  # bounds the free response, both rows
+            terms = w * np.abs(P[:, k]).sum(-1) + np.abs(dP[:, k]).sum(-1) / h[:, k] + 2.0 * free
             rows = ill[:, k]
-            if rows.any():
+            if rows.any():  # Van Loan: sums of the end states and of the input's double integral
                 yf_end, dyf_end = _augmented_response(
                     x_start[rows, k], U[rows, k], h[rows, k], h[rows, k], a0[rows], a1[rows]
                 )
@@ -283,43 +288,44 @@ class ExactSolution:
         x_start[:, pieces] = x
         z0[:, pieces] = x - np.stack([goal / a0, np.zeros(batch)], axis=-1)
         error += gamma * (w * (np.abs(x[:, 0]) + np.abs(goal) / a0) + np.abs(x[:, 1]))
+        return x_start, z0, error
 
-        # Output polynomials in s on each piece: u, u'', y = a0 P + a1 P', y', y''.
-        hold = np.ones((batch, 1))
-        h_all = np.concatenate([h, hold], axis=1)  # the hold's "s" is tau itself
+    def _output_polynomials(self, U, P, h, goal):
+        """Polynomial parts (batch, pieces + 1, 5, n + 1) of u, u'', y = a0 P + a1 P', y', y''; degrees."""
+        a0, a1 = self._a0[:, None, None], self._a1[:, None, None]
+        batch, pieces, n = U.shape[0], U.shape[1], U.shape[2] - 1
+        h_all = np.concatenate([h, np.ones((batch, 1))], axis=1)  # the hold's "s" is tau itself
         U_all = np.concatenate([U, np.zeros((batch, 1, n + 1))], axis=1)
         U_all[:, pieces, 0] = goal
-        y = a0[:, None, None] * np.concatenate([P, np.zeros((batch, 1, n + 1))], axis=1)
-        y[:, :pieces, :n] += a1[:, None, None] * dP / h[..., None]
+        y = a0 * np.concatenate([P, np.zeros((batch, 1, n + 1))], axis=1)
+        y[:, :pieces, :n] += a1 * derivative_coefficients(P, 1) / h[..., None]
         y[:, pieces, 0] = goal  # a0 * (goal / a0), exactly
         poly = np.zeros((batch, pieces + 1, _OUTPUTS, n + 1))
-        poly[:, :, 0] = U_all
+        poly[:, :, 0], poly[:, :, 2] = U_all, y
         for out, values, order in ((1, U_all, 2), (3, y, 1), (4, y, 2)):
             derivative = derivative_coefficients(values, order) / h_all[..., None] ** order
             poly[:, :, out, : derivative.shape[-1]] = derivative
-        poly[:, :, 2] = y
         nonzero = np.abs(U_all) > 0.0
-        self._degree = np.where(nonzero.any(-1), n - np.argmax(nonzero[..., ::-1], axis=-1), 0)
+        degree = np.where(nonzero.any(-1), n - np.argmax(nonzero[..., ::-1], axis=-1), 0)
+        return poly, degree
 
-        # Free-response weights: y^(k) = H A^k exp(A tau) z0 = C (H A^k z0) + S (H A^k (A - sigma I) z0).
-        A = np.zeros((batch, 2, 2))
+    def _free_weights(self, z0):
+        """Weights of C, S in each output (batch, pieces + 1, 5, 2) and in y^(3); the row H A^2.
+
+        y^(k) = H A^k exp(A tau) z0 = C (H A^k z0) + S (H A^k (A - sigma I) z0), H = (c/m, d/m).
+        """
+        a0, a1 = self._a0, self._a1
+        A = np.zeros((a0.size, 2, 2))
         A[:, 0, 1], A[:, 1, 0], A[:, 1, 1] = 1.0, -a0, -a1
-        shifted = A - self._sigma[:, None, None] * np.eye(2)
-        v0 = np.einsum("bij,bpj->bpi", shifted, z0)
+        v0 = np.einsum("bij,bpj->bpi", A - self._sigma[:, None, None] * np.eye(2), z0)
         rows = [np.stack([a0, a1], axis=-1)]  # H, then H A, H A^2, H A^3
         for _ in range(3):
             rows.append(np.einsum("bi,bij->bj", rows[-1], A))
         rows = np.stack(rows, axis=1)  # (batch, 4, 2)
         free = np.stack([np.einsum("bki,bpi->bpk", rows, z0), np.einsum("bki,bpi->bpk", rows, v0)], -1)
-        self._free = np.zeros((batch, pieces + 1, _OUTPUTS, 2))
-        self._free[:, :, 2:] = free[:, :, :3]
-        self._jerk = free[:, :, 3]  # weights of y''' (C, S), for the peak search
-        accel_row = rows[:, 2]  # H A^2 in energy coordinates (omega_n y_f, y_f')
-        self._floor = np.hypot(accel_row[:, 0] / w, accel_row[:, 1]) * error
-
-        self._breaks, self._h, self._u, self._ill = b, h, U, ill
-        self._x_start, self._poly = x_start, poly
-        self._start, self._goal = start, goal
+        weights = np.zeros(z0.shape[:2] + (_OUTPUTS, 2))
+        weights[:, :, 2:] = free[:, :, :3]
+        return weights, free[:, :, 3], rows[:, 2]
 
     def _basis(self, tau, rows):
         """C(tau), S(tau) of the free response for batch rows ``rows`` (broadcast against tau)."""
@@ -397,13 +403,13 @@ class ExactSolution:
         for j, (lo, hi) in enumerate(zip(bounds, ends)):
             if hi <= lo:
                 continue
-            segment = out[:, lo:hi]
+            segment, tau = out[:, lo:hi], times[lo:hi] - self._breaks[i, j]
             if j < self._h.shape[1] and self._ill[i, j]:
-                self._fill_ill(segment, i, j, times[lo:hi] - self._breaks[i, j])
+                self._fill_ill(segment, i, j, tau)
             elif in_block is not None and hi - lo >= 2 * _BLOCK:
-                self._fill_even(out, i, j, lo, hi, times[lo] - self._breaks[i, j], step, in_block)
+                self._fill_piece(segment, i, j, tau, step, in_block)
             else:
-                self._fill_direct(segment, i, j, times[lo:hi] - self._breaks[i, j])
+                self._fill_piece(segment, i, j, tau)
 
     def _weights(self, i, j):
         """(5, d + 3) weights of the features s^0..s^d, C, S on piece j of row i."""
@@ -413,55 +419,28 @@ class ExactSolution:
     def _piece_length(self, i, j):
         return self._h[i, j] if j < self._h.shape[1] else 1.0
 
-    def _fill_direct(self, segment, i, j, tau):
+    def _fill_piece(self, segment, i, j, tau, step=None, in_block=None):
+        """Outputs (5, L) of piece j of row i at local times ``tau`` (L,), into ``segment``.
+
+        Each output is the product of the piece's weights (5, d + 3) with the
+        features s^0..s^d, C(tau), S(tau): one matrix product for all five.  On
+        an even grid (``step``) C and S come from exp(lambda (Theta_q + phi_r)) =
+        exp(lambda Theta_q) exp(lambda phi_r) for blocks of _BLOCK samples
+        (``in_block`` = exp(lambda phi_r)): one complex exponential a block
+        instead of a cosine and a sine a sample.
+        """
         weights, d = self._weights(i, j)
         features = np.empty((d + 3, tau.size))
         features[: d + 1] = _powers(tau / self._piece_length(i, j), d)
-        features[d + 1], features[d + 2] = self._basis(tau, i)
+        if in_block is None:
+            features[d + 1], features[d + 2] = self._basis(tau, i)
+        else:
+            theta = tau[0] + (_BLOCK * step) * np.arange(-(-tau.size // _BLOCK))
+            lam = complex(self._sigma[i], self._omega[i])
+            z = np.multiply.outer(np.exp(lam * theta), in_block).ravel()[: tau.size]
+            features[d + 1] = z.real
+            np.divide(z.imag, self._omega[i], out=features[d + 2])
         np.matmul(weights, features, out=segment)
-
-    def _fill_even(self, out, i, j, lo, hi, tau0, step, in_block):
-        """Samples lo:hi of ``out`` (5, N), row i, piece j, on an even grid of ``step`` from tau0.
-
-        The r-th sample of the q-th block of _BLOCK samples sits at tau = Theta_q + phi_r,
-        phi_r = r step; ``in_block`` holds exp(lambda phi_r).  Each output is then the
-        matrix product of per-block weights (the polynomial's Taylor coefficients at
-        Theta_q, and K exp(lambda Theta_q)) with per-sample features (powers of phi_r / h,
-        exp(lambda phi_r)): one BLAS call writes a whole output of the piece.
-        """
-        count = hi - lo
-        blocks, full = -(-count // _BLOCK), count // _BLOCK
-        h = self._piece_length(i, j)
-        weights, d = self._weights(i, j)
-        theta = tau0 + (_BLOCK * step) * np.arange(blocks)
-        # Features (rows of ``right``): Re, Im of exp(lambda phi_r), then (phi_r / h)^0..d.
-        left = np.empty((_OUTPUTS, blocks, d + 3))
-        k = weights[:, d + 1] - 1j * weights[:, d + 2] / self._omega[i]  # K = alpha - i beta / omega
-        kb = k[:, None] * np.exp(complex(self._sigma[i], self._omega[i]) * theta)[None, :]
-        left[:, :, 0], left[:, :, 1] = kb.real, -kb.imag
-        if d == 0:
-            left[:, :, 2] = weights[:, :1]
-        else:  # Taylor coefficients sum_j Q_(m+j) C(m+j, m) s_q^j of every output at s_q
-            powers = np.vander(theta / h, d + 1, increasing=True)  # (blocks, d + 1)
-            index, binomial = _taylor_shift(d)
-            shifted = (weights[:, index] * binomial).reshape(_OUTPUTS * (d + 1), d + 1)  # (5 m, j)
-            left[:, :, 2:] = (shifted @ powers.T).reshape(_OUTPUTS, d + 1, blocks).transpose(0, 2, 1)
-        right = np.empty((d + 3, _BLOCK))
-        right[0], right[1] = in_block.real, in_block.imag
-        right[2:] = _powers(step * np.arange(_BLOCK) / h, d)
-        if full:
-            view = out[:, lo : lo + full * _BLOCK].reshape(_OUTPUTS, full, _BLOCK)
-            # u, u'' have no free part, u'', y', y'' lower degrees: each output uses its features only.
-            for o, (first, stop) in enumerate(_even_features(d)):
-                if stop - first == 1 and first == 2:  # a constant (u on a hold)
-                    view[o] = weights[o, 0]
-                elif stop <= first:  # identically zero (u'' on a hold)
-                    view[o] = 0.0
-                else:
-                    np.matmul(left[o, :full, first:stop], right[first:stop], out=view[o])
-        tail = count - full * _BLOCK
-        if tail:
-            out[:, lo + full * _BLOCK : hi] = left[:, full] @ right[:, :tail]
 
     def _fill_ill(self, segment, i, j, tau):
         """A piece whose particular solution is ill-conditioned: the augmented exponential."""
@@ -611,25 +590,6 @@ def _powers(s, degree):
     return out
 
 
-@functools.lru_cache(maxsize=None)
-def _even_features(degree):
-    """[first, stop) of the even-grid features (Re, Im, powers 0..degree) each output uses."""
-    powers = (degree, degree - 2, degree, degree - 1, degree - 2)  # u, u'', y, y', y''
-    return tuple((0 if o >= 2 else 2, 2 + max(p, -1) + 1) for o, p in enumerate(powers))
-
-
-@functools.lru_cache(maxsize=None)
-def _taylor_shift(degree):
-    """Index k = m + j (clipped) and weight C(m + j, m) (0 where m + j > degree), shape (m, j).
-
-    The m-th Taylor coefficient of sum_k Q_k s^k at s_q is sum_j Q_(m+j) C(m+j, m) s_q^j.
-    """
-    m, j = np.meshgrid(np.arange(degree + 1), np.arange(degree + 1), indexing="ij")
-    binomial = np.array([[math.comb(a + b, a) if a + b <= degree else 0 for b in range(degree + 1)]
-                         for a in range(degree + 1)], dtype=float)
-    return np.minimum(m + j, degree), binomial
-
-
 def _check_times(name, largest, natural):
     """Refuse times whose float64 resolution cannot follow the oscillation (omega_n |t| > limit).
 
@@ -645,23 +605,42 @@ def _check_times(name, largest, natural):
         )
 
 
-def _check_conditioning(trajectories):
+def _padded(trajectories):
+    """Breakpoints (batch, K + 1), coefficients (batch, K, n + 1) and degrees of all trajectories.
+
+    Every trajectory is padded to the same number of pieces K and degree n >= 1
+    (so P and P' have a slope term): extra pieces of length 1 s *before* b_0
+    hold the start, where the object rests exactly.
+    """
+    pieces = max(u.coefficients.shape[0] for u in trajectories)
+    n = max(1, max(u.degree for u in trajectories))
+    b = np.empty((len(trajectories), pieces + 1))
+    U = np.zeros((len(trajectories), pieces, n + 1))
+    for i, u in enumerate(trajectories):
+        pad = pieces - u.coefficients.shape[0]
+        b[i, pad:] = u.breakpoints
+        b[i, :pad] = u.start_time - np.arange(pad, 0, -1)
+        U[i, pad:, : u.degree + 1] = u.coefficients
+        U[i, :pad, 0] = u.start
+    return b, U, np.array([max(u.degree, 1) for u in trajectories])
+
+
+def _check_conditioning(U, degrees):
     """Refuse pieces whose polynomial evaluation loses more than CONDITION_LIMIT of their size."""
-    for index, u in enumerate(trajectories):
-        c = u.coefficients
-        magnitude = np.abs(c).sum(axis=1)
-        size = np.maximum(np.abs(c[:, 0]), np.abs(c.sum(axis=1)))
-        size = np.maximum(size, np.max(size))  # relative to the profile's own size
-        loss = 2 * max(u.degree, 1) * _EPS * magnitude / np.maximum(size, 1e-300)
-        if np.any(loss > CONDITION_LIMIT):
-            k = int(np.argmax(loss))
-            raise ValueError(
-                f"u{'' if len(trajectories) == 1 else f'[{index}]'} cannot be evaluated in float64: "
-                f"piece {k}'s coefficients sum to {magnitude[k]:.3g} in magnitude against values of "
-                f"{size[k]:.3g} m at the piece ends, a round-off of up to {loss[k]:.2g} of its size "
-                f"(allowed: {CONDITION_LIMIT:g}); a flatness design of a move much shorter than the "
-                "load's period gives such a profile"
-            )
+    magnitude = np.abs(U).sum(-1)  # (batch, pieces)
+    ends = np.maximum(np.abs(U[..., 0]), np.abs(U.sum(-1)))
+    size = np.maximum(np.max(ends, axis=1, keepdims=True), 1e-300)  # the profile's own size
+    loss = 2 * degrees[:, None] * _EPS * magnitude / size
+    if np.any(loss > CONDITION_LIMIT):
+        row, k = np.unravel_index(np.argmax(loss), loss.shape)
+        label = "u" if U.shape[0] == 1 else f"u[{row}]"
+        raise ValueError(
+            f"{label} cannot be evaluated in float64: a piece's coefficients sum to "
+            f"{magnitude[row, k]:.3g} in magnitude against values of at most {size[row, 0]:.3g} m at "
+            f"the piece ends, a round-off of up to {loss[row, k]:.2g} of its size (allowed: "
+            f"{CONDITION_LIMIT:g}); a flatness design of a move much shorter than the load's period "
+            "gives such a profile"
+        )
 
 
 def simulate(u, plant, t=None) -> Response:

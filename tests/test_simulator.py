@@ -12,6 +12,7 @@ from scipy import signal
 from scipy.integrate import solve_ivp
 
 import elastolab as el
+from elastolab.polynomials import derivative_coefficients
 from strategies import loads, references
 
 
@@ -55,8 +56,12 @@ def test_agrees_with_dop853(load, ref, design):
     assert_close(ours.position, y, 1e-6)
     assert_close(ours.velocity, dy, 1e-6)
     assert_close(ours.acceleration, ddy, 1e-6)
-    assert_close(ours.tcp_position, u(t), 1e-12)
-    assert_close(ours.tcp_acceleration, u(t, 2), 1e-9)
+    # u and u'' are polynomials evaluated two ways (powers here, Horner in Trajectory): each carries
+    # at most 2 (n + 1) eps sum |c_k| / h^j (Horner's bound), whatever the draw.
+    for ours_j, j in ((ours.tcp_position, 0), (ours.tcp_acceleration, 2)):
+        c = derivative_coefficients(u.coefficients[0], j) / u.duration**j
+        bound = 4 * (u.degree + 1) * np.finfo(float).eps * np.sum(np.abs(c))
+        assert np.max(np.abs(ours_j - u(t, j))) <= bound
 
 
 @pytest.mark.parametrize("mass", [0.098, 0.281, 0.45])

@@ -80,3 +80,25 @@ def test_bad_trajectory_construction():
         el.Trajectory([0.0, 1.0], [[np.nan]])
     with pytest.raises(ValueError, match="one row per piece"):
         el.Trajectory([0.0, 1.0, 2.0], [[1.0]])
+
+
+@pytest.mark.parametrize("degree", range(1, el.trajectory.MAX_DEGREE + 1, 2))
+def test_every_allowed_degree_arrives_within_1e_6(degree):
+    """Up to degree 19 the float64 profile ends where it should (degree 41 used to end at -2 m)."""
+    ref = el.rest_to_rest(1.0, 1.0, degree=degree, start=0.25)
+    assert abs(ref.goal - 1.25) <= 1e-6
+    s = np.linspace(0.0, 1.0, 1001)
+    r = (degree - 1) // 2
+    np.testing.assert_allclose(ref(s), 0.25 + betainc(r + 1, r + 1, s), rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize("duration", [1e-6, 1e6])
+def test_duration_range_ends_are_accepted(duration):
+    ref = el.rest_to_rest(0.55, duration)
+    assert ref(duration) == pytest.approx(0.55)
+    assert np.isfinite(ref(0.5 * duration, derivative=19))
+
+
+def test_sample_times_refuse_more_than_the_budget():
+    with pytest.raises(ValueError, match="30,000,000"):
+        el.rest_to_rest(0.55, 1e5).sample_times(after=1.0, step=1e-4)
