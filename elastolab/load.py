@@ -85,7 +85,7 @@ class ElasticLoad:
     @property
     def damping_ratio(self) -> float:
         """Dimensionless damping ratio d / (2 sqrt(c m))."""
-        return self.damping / (2.0 * math.sqrt(self.stiffness) * math.sqrt(self.mass))
+        return self.damping / (2.0 * math.sqrt(self.stiffness * self.mass))
 
     def with_mass(self, mass: float) -> "ElasticLoad":
         """The same spring and damper carrying another mass (kg)."""

@@ -5,6 +5,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import numpy.polynomial.polynomial as P
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -17,26 +18,33 @@ from strategies import loads, references
 
 
 def dop853_reference(u, load, t):
-    """Integrate eq. (7) in physical coordinates with DOP853 at rtol 1e-12.
+    """Integrate eq. (7) in physical coordinates with DOP853 at rtol 1e-10 (4 digits below 1e-6).
 
-    u is a one-piece Trajectory, re-expressed here as a numpy Polynomial in t
-    (independent of elastolab's own evaluation) and held after T.
+    u is a one-piece Trajectory, re-expressed here as a power series in t
+    (independent of elastolab's own evaluation) and held after T.  The motion
+    and the hold are integrated one after the other, so that neither meets the
+    kink of u at T inside a step.  ``t`` must be sorted and start at >= 0.
     """
     m, c, d = load.mass, load.stiffness, load.damping
-    poly = np.polynomial.Polynomial(u.coefficients[0], domain=[0.0, u.duration], window=[0.0, 1.0])
-    dpoly = poly.deriv()
-    T, goal = u.duration, poly(u.duration)
+    T = u.duration
+    coef = np.polynomial.Polynomial(u.coefficients[0], domain=[0.0, T], window=[0.0, 1.0]).convert().coef
+    dcoef = P.polyder(coef)
+    goal = P.polyval(T, coef)
 
-    def rhs(time, x):
-        pos, vel = (poly(time), dpoly(time)) if time < T else (goal, 0.0)
-        return [x[1], (d * (vel - x[1]) + c * (pos - x[0])) / m]
+    def moving(time, x):
+        return [x[1], (d * (P.polyval(time, dcoef) - x[1]) + c * (P.polyval(time, coef) - x[0])) / m]
 
-    sol = solve_ivp(rhs, (t[0], t[-1]), [poly(0.0), 0.0], method="DOP853", rtol=1e-12,
-                    atol=1e-15, t_eval=t, max_step=T / 20)
-    y, dy = sol.y
+    def holding(_, x):
+        return [x[1], (-d * x[1] + c * (goal - x[0])) / m]
+
     inside = t < T
-    pos = np.where(inside, poly(t), goal)
-    vel = np.where(inside, dpoly(t), 0.0)
+    options = dict(method="DOP853", rtol=1e-10, atol=1e-13)  # tighter stalls on round-off
+    first = solve_ivp(moving, (0.0, T), [coef[0], 0.0], t_eval=np.append(t[inside], T), max_step=T / 20,
+                      **options)
+    second = solve_ivp(holding, (T, t[-1]), first.y[:, -1], t_eval=t[~inside], **options)
+    y, dy = np.concatenate([first.y[:, :-1], second.y], axis=1)
+    pos = np.where(inside, P.polyval(t, coef), goal)
+    vel = np.where(inside, P.polyval(t, dcoef), 0.0)
     ddy = (d * (vel - dy) + c * (pos - y)) / m
     return y, dy, ddy
 
