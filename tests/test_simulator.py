@@ -18,12 +18,14 @@ from strategies import loads, references
 
 
 def dop853_reference(u, load, t):
-    """Integrate eq. (7) in physical coordinates with DOP853 at rtol 1e-10 (4 digits below 1e-6).
+    """Integrate eq. (7) in physical coordinates with DOP853 at rtol and atol 1e-12.
 
     u is a one-piece Trajectory, re-expressed here as a power series in t
     (independent of elastolab's own evaluation) and held after T.  The motion
     and the hold are integrated one after the other, so that neither meets the
     kink of u at T inside a step.  ``t`` must be sorted and start at >= 0.
+    (With atol 1e-15 the step control stalled on round-off for fast loads:
+    390,000 steps for one 1.5 s move.)
     """
     m, c, d = load.mass, load.stiffness, load.damping
     T = u.duration
@@ -38,7 +40,7 @@ def dop853_reference(u, load, t):
         return [x[1], (-d * x[1] + c * (goal - x[0])) / m]
 
     inside = t < T
-    options = dict(method="DOP853", rtol=1e-10, atol=1e-13)  # tighter stalls on round-off
+    options = dict(method="DOP853", rtol=1e-12, atol=1e-12)
     first = solve_ivp(moving, (0.0, T), [coef[0], 0.0], t_eval=np.append(t[inside], T), max_step=T / 20,
                       **options)
     second = solve_ivp(holding, (T, t[-1]), first.y[:, -1], t_eval=t[~inside], **options)
