@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from . import _validation as check
@@ -13,7 +11,7 @@ from .trajectory import Trajectory
 
 __all__ = ["residual_acceleration", "residual_floor", "reduction", "max_abs_acceleration", "undamped_residual"]
 
-_MAX_NODES = 100_000  # Gauss-Legendre nodes per piece in undamped_residual
+_RADIANS_PER_PART = 16.0  # undamped_residual: quadrature sub-intervals span at most this phase
 
 
 def max_abs_acceleration(solution: ExactSolution, start, stop) -> np.ndarray:
@@ -124,8 +122,9 @@ def undamped_residual(u, load, nodes: int = 64) -> float:
 
     with omega = sqrt(c/m): the residual is the TCP acceleration's Fourier
     transform at the natural frequency.  The integral over each polynomial
-    piece is taken by Gauss-Legendre quadrature with ``nodes`` points; jumps
-    of u' (impulses in u'') and of u are added in closed form.
+    piece is taken by Gauss-Legendre quadrature with ``nodes`` points on
+    sub-intervals of at most 16 rad of the oscillation; jumps of u'
+    (impulses in u'') and of u are added in closed form.
 
     Parameters
     ----------
@@ -134,9 +133,10 @@ def undamped_residual(u, load, nodes: int = 64) -> float:
     load : ElasticLoad
         An undamped load (damping 0).
     nodes : int, optional
-        Least number of quadrature nodes per piece, >= 1; a piece spanning
-        omega h radians gets at least omega h + 16 (then the quadrature is
-        exact to round-off), up to 100,000.
+        Quadrature points per sub-interval, >= 1.  The default 64 integrates
+        exactly (to round-off) u'' of degree <= 95 times the oscillation
+        (e^(i 8 x) is a polynomial of degree 30 on [-1, 1] to 1e-17); at most
+        SAMPLE_BUDGET (3e7) points in all.
 
     Examples
     --------
@@ -151,15 +151,14 @@ def undamped_residual(u, load, nodes: int = 64) -> float:
                          f"{load.damping!r}")
     nodes = check.integer_at_least("nodes", nodes, 1)
     omega = load.natural_frequency
-    spans = omega * u.piece_lengths
-    if np.max(spans) > _MAX_NODES - 16:
-        raise ValueError(f"u: a piece spans {np.max(spans):.3g} rad of the load's oscillation; the "
-                         f"quadrature needs at most {_MAX_NODES - 16:,} (one node a radian)")
+    parts = np.maximum(1, np.ceil(omega * u.piece_lengths / _RADIANS_PER_PART)).astype(int)
+    check.sample_count("u and load", int(parts.sum()) * nodes, "quadrature points")
+    x, w = np.polynomial.legendre.leggauss(nodes)
     total = 0.0 + 0.0j
-    for left, right, span in zip(u.breakpoints[:-1], u.breakpoints[1:], spans):
-        x, w = np.polynomial.legendre.leggauss(max(nodes, math.ceil(span) + 16))
-        t = 0.5 * (right - left) * (x + 1.0) + left
-        total += 0.5 * (right - left) * np.sum(w * u(t, 2) * np.exp(-1j * omega * t))
+    for left, right, count in zip(u.breakpoints[:-1], u.breakpoints[1:], parts):
+        half = 0.5 * (right - left) / count
+        t = (left + half * (2 * np.arange(count) + 1))[:, None] + half * x[None, :]
+        total += half * np.sum(w * u(t, 2) * np.exp(-1j * omega * t))
     # Where u' jumps, u'' holds a Dirac impulse; where u jumps, its derivative.
     c, h = u.coefficients, u.piece_lengths
     ones = np.ones(c.shape[1])

@@ -440,7 +440,11 @@ class ExactSolution:
             z = np.multiply.outer(np.exp(lam * theta), in_block).ravel()[: tau.size]
             features[d + 1] = z.real
             np.divide(z.imag, self._omega[i], out=features[d + 2])
-        np.matmul(weights, features, out=segment)
+        if d == 0:  # u holds still: u constant, u'' zero, only y, y', y'' need the product
+            segment[0], segment[1] = weights[0, 0], 0.0
+            np.matmul(weights[2:], features, out=segment[2:])
+        else:
+            np.matmul(weights, features, out=segment)
 
     def _fill_ill(self, segment, i, j, tau):
         """A piece whose particular solution is ill-conditioned: the augmented exponential."""

@@ -79,6 +79,8 @@ CASES = {
     "undamped load None": (lambda: el.undamped_residual(REF, None), ["load", "ElasticLoad", "None"]),
     "undamped damped load": (lambda: el.undamped_residual(REF, LOAD), ["load", "undamped", "0.135"]),
     "undamped nodes": (lambda: el.undamped_residual(REF, el.ElasticLoad(damping=0.0), nodes=0), ["nodes", ">= 1", "0"]),
+    "undamped budget": (lambda: el.undamped_residual(el.rest_to_rest(0.55, 1e6), el.ElasticLoad(damping=0.0)),
+                        ["u and load", "quadrature points", "30,000,000"]),
     "reduction bool": (lambda: el.reduction(True, 4.0), ["residual", "real numbers", "True"]),
     "reduction baseline": (lambda: el.reduction(1.0, 0.0), ["baseline", "> 0", "0.0"]),
     "peak during motion": (lambda: ExactSolution(REF, LOAD).peak_acceleration(0.1, 1.0), ["u constant", "[0, 0.4] s"]),

@@ -18,37 +18,38 @@ from strategies import loads, references
 
 
 def dop853_reference(u, load, t):
-    """Integrate eq. (7) in physical coordinates with DOP853 at rtol and atol 1e-12.
+    """Integrate eq. (7) with DOP853 (rtol 1e-12) in the deflection e = y - u.
 
-    u is a one-piece Trajectory, re-expressed here as a power series in t
-    (independent of elastolab's own evaluation) and held after T.  The motion
-    and the hold are integrated one after the other, so that neither meets the
-    kink of u at T inside a step.  ``t`` must be sorted and start at >= 0.
-    (With atol 1e-15 the step control stalled on round-off for fast loads:
-    390,000 steps for one 1.5 s move.)
+    m e'' + d e' + c e = -m u'', and y'' = -(d e' + c e) / m: the acceleration
+    comes from the deflection itself, not from the difference of two nearly
+    equal positions (which multiplies their error by c/m).  u is a one-piece
+    Trajectory, re-expressed here as a power series in t (independent of
+    elastolab's own evaluation) and held after T; the motion and the hold are
+    integrated one after the other, so that neither meets the kink of u at T
+    inside a step.  ``t`` must be sorted and start at >= 0.
     """
     m, c, d = load.mass, load.stiffness, load.damping
     T = u.duration
     coef = np.polynomial.Polynomial(u.coefficients[0], domain=[0.0, T], window=[0.0, 1.0]).convert().coef
     dcoef = P.polyder(coef)
+    ddcoef = P.polyder(coef, 2)
     goal = P.polyval(T, coef)
 
-    def moving(time, x):
-        return [x[1], (d * (P.polyval(time, dcoef) - x[1]) + c * (P.polyval(time, coef) - x[0])) / m]
+    def moving(time, e):
+        return [e[1], -P.polyval(time, ddcoef) - (d * e[1] + c * e[0]) / m]
 
-    def holding(_, x):
-        return [x[1], (-d * x[1] + c * (goal - x[0])) / m]
+    def holding(_, e):
+        return [e[1], -(d * e[1] + c * e[0]) / m]
 
     inside = t < T
-    options = dict(method="DOP853", rtol=1e-12, atol=1e-12)
-    first = solve_ivp(moving, (0.0, T), [coef[0], 0.0], t_eval=np.append(t[inside], T), max_step=T / 20,
-                      **options)
+    options = dict(method="DOP853", rtol=1e-12, atol=1e-15)
+    first = solve_ivp(moving, (0.0, T), [0.0, -P.polyval(0.0, dcoef)], t_eval=np.append(t[inside], T),
+                      max_step=T / 20, **options)
     second = solve_ivp(holding, (T, t[-1]), first.y[:, -1], t_eval=t[~inside], **options)
-    y, dy = np.concatenate([first.y[:, :-1], second.y], axis=1)
-    pos = np.where(inside, P.polyval(t, coef), goal)
-    vel = np.where(inside, P.polyval(t, dcoef), 0.0)
-    ddy = (d * (vel - dy) + c * (pos - y)) / m
-    return y, dy, ddy
+    e, de = np.concatenate([first.y[:, :-1], second.y], axis=1)
+    y = np.where(inside, P.polyval(t, coef), goal) + e
+    dy = np.where(inside, P.polyval(t, dcoef), 0.0) + de
+    return y, dy, -(d * de + c * e) / m
 
 
 def assert_close(ours, reference, rel):
