@@ -26,7 +26,8 @@ def dop853_reference(u, load, t):
     Trajectory, re-expressed here as a power series in t (independent of
     elastolab's own evaluation) and held after T; the motion and the hold are
     integrated one after the other, so that neither meets the kink of u at T
-    inside a step.  ``t`` must be sorted and start at >= 0.
+    inside a step (where e' jumps by u'(T-), y' being continuous).  ``t`` must
+    be sorted and start at >= 0.
     """
     m, c, d = load.mass, load.stiffness, load.damping
     T = u.duration
@@ -45,7 +46,8 @@ def dop853_reference(u, load, t):
     options = dict(method="DOP853", rtol=1e-12, atol=1e-15)
     first = solve_ivp(moving, (0.0, T), [0.0, -P.polyval(0.0, dcoef)], t_eval=np.append(t[inside], T),
                       max_step=T / 20, **options)
-    second = solve_ivp(holding, (T, t[-1]), first.y[:, -1], t_eval=t[~inside], **options)
+    e_T, de_T = first.y[:, -1]  # y' is continuous at T, u' drops to 0: e' = y' - u' jumps
+    second = solve_ivp(holding, (T, t[-1]), [e_T, de_T + P.polyval(T, dcoef)], t_eval=t[~inside], **options)
     e, de = np.concatenate([first.y[:, :-1], second.y], axis=1)
     y = np.where(inside, P.polyval(t, coef), goal) + e
     dy = np.where(inside, P.polyval(t, dcoef), 0.0) + de
