@@ -37,7 +37,7 @@ from .designs import (
     tcp_from_flat_output,
 )
 from .designs.dqn import ENV_ID
-from .evaluation.metrics import reduction, residual_acceleration, undamped_residual
+from .evaluation.metrics import reduction, residual_acceleration, residual_floor, undamped_residual
 from .model import (
     PAPER,
     TESTBED,
@@ -72,6 +72,7 @@ __all__ = [
     "tcp_from_flat_output",
     "object_from_flat_output",
     "residual_acceleration",
+    "residual_floor",
     "reduction",
     "undamped_residual",
     "ENV_ID",

@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 import elastolab as el
 from elastolab.designs import shaping as sh
 from elastolab.presentation.style import METHOD_COLORS, METHOD_LABELS
-from elastolab.evaluation.robustness import numerical_floor, plant_with_frequency_error, residual_amplitude
+from elastolab.evaluation.metrics import residual_floor
+from elastolab.evaluation.robustness import plant_with_frequency_error, residual_amplitude
 
 from strategies import references
 
@@ -40,10 +41,10 @@ def test_closed_form_amplitudes_and_times():
 @pytest.mark.parametrize("method", ["zv", "zvd", "zv_equal_time", "zvd_equal_time"])
 @pytest.mark.parametrize("duration", [0.3, 0.4, 0.8])
 def test_zv_and_zvd_leave_nothing_on_the_exact_plant(load, method, duration):
-    """Residual at the round-off floor (numerical_floor: Horner's error bound on the
-    simulator's particular solutions, turned into a swing): below 0.1 um of spring deflection."""
+    """Residual at the round-off floor (residual_floor: the simulator's round-off bound, turned into a
+    swing): below 0.1 um of spring deflection."""
     u = el.design(method, el.rest_to_rest(0.55, duration), load)
-    floor = numerical_floor(u, load)
+    floor = residual_floor(u, load)
     assert el.residual_acceleration(u, load) <= floor
     assert floor < 1e-7 * load.natural_frequency**2 * 0.55
 
@@ -54,7 +55,7 @@ def test_ei_leaves_its_tolerance_on_the_exact_plant():
         assert shaper.vibration(load) == pytest.approx(sh.EI_TOLERANCE, abs=1e-12)
         u = sh.shape(REF, shaper)
         expected = 0.05 * residual_amplitude(REF, load)
-        assert residual_amplitude(u, load) == pytest.approx(expected, rel=1e-12, abs=numerical_floor(u, load))
+        assert residual_amplitude(u, load) == pytest.approx(expected, rel=1e-12, abs=residual_floor(u, load))
 
 
 @pytest.mark.parametrize("load", [el.TESTBED, UNDAMPED, el.ElasticLoad(0.45, 300.0, 1.5)],

@@ -67,7 +67,7 @@ class StiffeningLoad:
 class InverseSpringProfile:
     """TCP profile of nonlinear FBC: u = y_ref + w with c w + c3 w^3 = m y_ref'' (damping neglected).
 
-    Callable like a :class:`~elastolab.trajectory.Trajectory`: ``u(t)`` and
+    Callable like a :class:`~elastolab.model.trajectory.Trajectory`: ``u(t)`` and
     ``u(t, derivative=1)`` (u' = y_ref' + m y_ref''' / (c + 3 c3 w^2)).
     """
 

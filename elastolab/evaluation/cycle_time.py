@@ -32,10 +32,10 @@ from .. import _validation as check
 from ..designs.registry import design
 from ..model.load import ElasticLoad
 from ..model.scenario import PAPER
-from ..model.trajectory import Trajectory, _derivative_coefficients, rest_to_rest
+from ..model.polynomials import derivative_coefficients
+from ..model.trajectory import Trajectory, rest_to_rest
 from .analysis import first_crossing
-from .metrics import residual_acceleration
-from .robustness import numerical_floor
+from .metrics import residual_acceleration, residual_floor
 
 __all__ = ["TcpLimits", "paper_move_limits", "PAPER_MOVE_LIMITS", "peak", "shortest_motion_time",
            "cycle_times"]
@@ -65,8 +65,8 @@ def peak(u: Trajectory, derivative: int) -> float:
     derivative = check.integer_at_least("derivative", derivative, 0)
     best = 0.0
     for coefficients, h in zip(u.coefficients, u.piece_lengths):
-        poly = _derivative_coefficients(coefficients, derivative)
-        slope = _derivative_coefficients(poly, 1)
+        poly = derivative_coefficients(coefficients, derivative)
+        slope = derivative_coefficients(poly, 1)
         s = [0.0, 1.0]
         if np.any(slope != 0.0):
             roots = np.polynomial.polynomial.polyroots(np.trim_zeros(slope, "b")) if np.any(slope[1:]) else []
@@ -186,5 +186,5 @@ def cycle_times(methods, tolerance: float = 0.5, limits: TcpLimits | None = None
             active = "grid" if T <= 0.005 + 1e-12 else "discontinuity"
         rows.append({"method": method, "shortest_T": T, "move_ends": u.duration, "limited_by": active,
                      "peak_acceleration": peaks[0], "peak_velocity": peaks[1], "residual": residual,
-                     "at_floor": residual <= numerical_floor(u, plant)})
+                     "at_floor": residual <= residual_floor(u, plant)})
     return rows

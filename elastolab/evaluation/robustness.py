@@ -20,7 +20,7 @@ Two closed forms explain the curves, both relative to solid on the same plant:
   own residual then differs from solid's.
 
 Residuals at the design point sit at the round-off floor
-(:func:`numerical_floor`); :class:`Sensitivity` flags them.
+(:func:`elastolab.residual_floor`); :class:`Sensitivity` flags them.
 
 Examples
 --------
@@ -42,14 +42,14 @@ from ..designs.registry import METHODS, design_all
 from .analysis import mismatch_factor
 from ..model.scenario import PAPER
 from ..model.load import TESTBED, ElasticLoad
-from .metrics import residual_acceleration
+from .metrics import residual_acceleration, residual_floor
 from ..designs.shaping import SHAPERS
 from ..model.simulator import ExactSolution
 from ..model.trajectory import Trajectory, rest_to_rest
 
 __all__ = [
     "SHAPER_METHODS", "ROBUSTNESS_METHODS", "FREQUENCY_ERRORS", "plant_with_frequency_error",
-    "residual_amplitude", "numerical_floor", "Sensitivity", "sensitivity",
+    "residual_amplitude", "Sensitivity", "sensitivity",
 ]
 
 SHAPER_METHODS = ("zv", "zvd", "ei", "zv_equal_time", "zvd_equal_time", "ei_equal_time")
@@ -61,7 +61,6 @@ ROBUSTNESS_METHODS = ("solid", "fbc", "fbc_damping", "zv", "zvd", "ei", "dqn")
 FREQUENCY_ERRORS = np.round(np.linspace(-0.3, 0.3, 61), 10)
 """Relative frequency errors w_p / w_d - 1 of the sensitivity curves (1 % steps)."""
 
-_EPS = np.finfo(float).eps
 
 
 def plant_with_frequency_error(error: float, design_load: ElasticLoad = TESTBED) -> ElasticLoad:
@@ -99,42 +98,20 @@ def residual_amplitude(u, plant) -> np.ndarray:
     True
     """
     solution = ExactSolution(u, plant)
-    state = solution(solution.duration[:, None])
-    z = state.position[..., 0] - solution.goal
-    dz = state.velocity[..., 0]
-    sigma, wd = -solution.sigma, solution.omega
-    if not np.all(solution.under):
+    profiles = [u] if isinstance(u, Trajectory) else list(u)
+    loads = [plant] if isinstance(plant, ElasticLoad) else list(plant)
+    count = max(len(profiles), len(loads))
+    profiles, loads = profiles * (count // len(profiles)), loads * (count // len(loads))
+    if any(load.damping_ratio >= 1.0 for load in loads):
         raise ValueError("plant must be under-damped (damping ratio < 1) to have a swing amplitude")
-    amplitude = solution.a0 * np.abs(z - 1j * (dz + sigma * z) / wd)
+    state = solution(solution.durations[:, None])
+    z = state.position.reshape(count) - np.array([p.goal for p in profiles])
+    dz = state.velocity.reshape(count)
+    sigma = np.array([load.damping / (2.0 * load.mass) for load in loads])
+    w2 = np.array([load.stiffness / load.mass for load in loads])
+    wd = np.sqrt(w2 - sigma**2)
+    amplitude = w2 * np.abs(z - 1j * (dz + sigma * z) / wd)
     return amplitude if solution.batched else float(amplitude[0])
-
-
-def numerical_floor(u: Trajectory, plant: ElasticLoad) -> float:
-    """Round-off floor of a residual of ``u`` on ``plant`` in m/s^2.
-
-    The simulator writes the flat output on each of the K pieces as a
-    polynomial particular solution P (degree n) plus the free response.
-    Horner's rule evaluates P with an absolute error below
-    2 n eps sum_j |P_j| (the standard forward bound); the errors of K pieces
-    add up in the state, y = (c/m) y_f turns them into metres and the swing
-    multiplies them by w^2:
-
-        floor = 2 n K eps w^2 (c/m) max_k sum_j |P_kj|.
-
-    For gentle pieces P is about u / w^2, and the floor about 2 n K eps
-    sum |u_j| w^2; short, fast pieces (an aggressive equal-time reference)
-    make P, and the floor, larger.  Residuals below it are round-off, not results.
-
-    Examples
-    --------
-    >>> 1e-10 < numerical_floor(rest_to_rest(0.55, 0.4), TESTBED) < 1e-8
-    True
-    """
-    solution = ExactSolution(u, plant)
-    a0 = float(solution.a0[0])
-    pieces, n = solution.p.shape[1], max(1, solution.p.shape[2] - 1)
-    largest = float(np.max(np.abs(solution.p[0]).sum(axis=-1))) * a0
-    return float(2 * n * pieces * _EPS * plant.natural_frequency**2 * largest)
 
 
 @dataclass
@@ -152,7 +129,7 @@ class Sensitivity:
     amplitude : dict of str to ndarray
         :func:`residual_amplitude` at arrival, m/s^2.
     floor : dict of str to ndarray
-        :func:`numerical_floor` of each design on each plant, m/s^2.
+        :func:`~elastolab.evaluation.metrics.residual_floor` of each design on each plant, m/s^2.
     unavailable : dict of str to str
         Methods left out because their design failed, with the reason.
     """
@@ -242,5 +219,5 @@ def sensitivity(methods=ROBUSTNESS_METHODS, errors=FREQUENCY_ERRORS, reference: 
     for method, u in profiles.items():
         result.residual[method] = np.atleast_1d(residual_acceleration([u] * len(plants), plants, window=window))
         result.amplitude[method] = np.atleast_1d(residual_amplitude([u] * len(plants), plants))
-        result.floor[method] = np.array([numerical_floor(u, p) for p in plants])
+        result.floor[method] = np.atleast_1d(residual_floor([u] * len(plants), plants))
     return result

@@ -36,7 +36,8 @@ import numpy as np
 
 from .. import _validation as check
 from ..model.load import TESTBED, ElasticLoad
-from ..model.trajectory import Trajectory, _derivative_coefficients, _horner
+from ..model.polynomials import derivative_coefficients, horner
+from ..model.trajectory import Trajectory
 
 __all__ = ["Testbed", "Measurement", "FreeOscillation", "EFFECTS", "IDEAL", "VIRTUAL_TESTBED",
            "servo_step_response"]
@@ -214,9 +215,9 @@ def _solve(A, B, C, D, u: Trajectory, start: float, t: np.ndarray) -> np.ndarray
         sel = owner == index
         s = np.append((t[sel] - t0) / h, 1.0)  # the samples, then the piece's end
         modes = np.exp(np.outer(h * eigenvalues, s)) * (V_inv @ (x - P[0]))[:, None]
-        states = np.real(V @ modes) + _horner(P.T[:, None, :], s[None, :])
+        states = np.real(V @ modes) + horner(P.T[:, None, :], s[None, :])
         inputs = np.stack(
-            [np.broadcast_to(_horner(_derivative_coefficients(g, j), s) / h**j, s.shape) for j in range(3)]
+            [np.broadcast_to(horner(derivative_coefficients(g, j), s) / h**j, s.shape) for j in range(3)]
         )
         out[:, sel] = (C @ states + D @ inputs)[:, :-1]
         x = states[:, -1]

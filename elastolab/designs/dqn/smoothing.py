@@ -27,8 +27,6 @@ import numpy as np
 from numpy.polynomial import legendre, polynomial
 
 from ... import _validation as check
-from ...model.load import ElasticLoad
-from ...model.peaks import max_abs_acceleration
 from ...model.simulator import ExactSolution
 from ...model.trajectory import Trajectory, rest_to_rest_shape
 
@@ -72,7 +70,7 @@ def raw_residual(profiles, reference: Trajectory, plant, window: float = 1.0) ->
     window = check.positive("window", window, "s")
     solution = ExactSolution([deployed(p, reference, hold=window) for p in profiles], plant)
     start = np.full(len(profiles), reference.duration)
-    return max_abs_acceleration(solution, start, start + window)
+    return solution.peak_acceleration(start, start + window)
 
 
 def deployed(profile: Trajectory, reference: Trajectory, hold: float = 1.0) -> Trajectory:

@@ -46,7 +46,7 @@ import numpy as np
 
 from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
-from ...model.peaks import peak_after_arrival
+from ...model.simulator import ExactSolution
 from ...model.trajectory import rest_to_rest
 from .dynamics import ACTIONS
 from .network import Adam, QNetwork, double_dqn_target
@@ -202,9 +202,10 @@ def score_corrections(corrections, reference, load: ElasticLoad, control_step: f
     """
     raw = [raw_profile(reference, a, control_step) for a in np.atleast_2d(corrections)]
     smoothed = [smooth(p, reference.start, reference.goal) for p in raw]
-    solid = float(peak_after_arrival(reference, load, window)[0])
+    solid = float(ExactSolution(reference, load).peak_acceleration(reference.duration, reference.duration + window)[0])
     raw_value = raw_residual(raw, reference, load, window)
-    smooth_value = peak_after_arrival(smoothed, load, window)
+    smoothed_solution = ExactSolution(smoothed, load)
+    smooth_value = smoothed_solution.peak_acceleration(smoothed_solution.durations, smoothed_solution.durations + window)
     return {"solid_residual": solid, "raw_residual": raw_value, "smoothed_residual": smooth_value,
             "raw_reduction": 1.0 - raw_value / solid,
             "smoothed_reduction": 1.0 - smooth_value / solid}
