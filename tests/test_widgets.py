@@ -78,7 +78,8 @@ def test_selecting_a_method_switches_the_drawn_signals(panel):
     assert panel.select("fbc") is True
     assert panel.traces["method"] == "fbc" and np.any(panel.traces["correction"] != 0)
     panel.select("solid")
-    np.testing.assert_allclose(panel.traces["correction"], 0.0, atol=1e-12)  # solid: u = y_ref
+    # solid: u = y_ref, up to the round-off of evaluating a degree-9 piece (coefficients ~1e3 m)
+    np.testing.assert_allclose(panel.traces["correction"], 0.0, atol=1e-9)
     assert "solid_acceleration" not in panel.traces
     assert panel.select("nothing") is False and "method" in panel.message
 
