@@ -92,7 +92,7 @@ def test_no_answer_yet_gives_no_verdict():
     assert check("1.1", None) is None
 
 
-@pytest.mark.parametrize("chapter", ["1", "2", "3", "4", "5"])
+@pytest.mark.parametrize("chapter", ["1", "2", "3", "4", "5", "6"])
 def test_every_chapter_has_exercises(chapter):
     assert any(name.startswith(chapter + ".") for name in EXERCISES)
 

@@ -17,12 +17,12 @@ True
 from __future__ import annotations
 
 from .. import _validation as check_input
-from . import chapter1, chapter2, chapter3, chapter4, chapter5
+from . import chapter1, chapter2, chapter3, chapter4, chapter5, chapter6
 from .exercises import Feedback
 
 __all__ = ["EXERCISES", "check"]
 
-EXERCISES = {e.key: e for chapter in (chapter1, chapter2, chapter3, chapter4, chapter5)
+EXERCISES = {e.key: e for chapter in (chapter1, chapter2, chapter3, chapter4, chapter5, chapter6)
              for e in chapter.EXERCISES}
 """Every exercise of the course by its key."""
 
