@@ -14,8 +14,14 @@ R. L. Williams II, "The Delta Parallel Robot: Kinematics Solutions").
 * Forward: p lies on three spheres of radius l about E_i - r e_i; of the two
   intersection points the lower one is the robot's.
 
-Points that no arm configuration reaches, or only with an angle outside
-the joint range, raise :class:`ValueError`; nothing returns NaN.
+The two solutions are mirror images about the plane through the three
+sphere centres: the inverse solution belongs to the robot only if the TCP
+lies below that plane.  Above it the forearms would point up (the
+assembly mode a real delta robot cannot switch to), and on it they lie
+flat, a singular pose.  The workspace is therefore: every arm reaches p,
+within its joint range, and p lies at least :data:`SINGULAR_MARGIN` below
+the plane.  Every other point raises :class:`ValueError` naming the point
+and the reason; nothing returns NaN or another point's angles.
 """
 
 from __future__ import annotations
@@ -24,14 +30,21 @@ import numpy as np
 
 from .geometry import D4_1100, DeltaGeometry
 
-__all__ = ["inverse_kinematics", "forward_kinematics", "elbows", "is_reachable"]
+__all__ = ["inverse_kinematics", "forward_kinematics", "elbows", "is_reachable", "SINGULAR_MARGIN"]
+
+SINGULAR_MARGIN = 1e-3
+"""m: how far below the plane of the forearms' upper joints the TCP must stay (the
+forearms lie flat in that plane, a singular pose)."""
 
 
 def _as_points(name: str, value, unit: str) -> np.ndarray:
     try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be an array of shape (..., 3) in {unit}; got {value!r}") from None
+        array = np.asarray(value)
+    except (TypeError, ValueError):  # ragged nesting
+        array = np.empty(0, dtype=object)
+    if array.dtype.kind not in "iuf":  # bool, str, None, objects
+        raise ValueError(f"{name} must be an array of real numbers of shape (..., 3) in {unit}; got {value!r}")
+    array = array.astype(float)
     if array.shape[-1:] != (3,):
         raise ValueError(f"{name} must have shape (..., 3) in {unit}; got shape {array.shape}")
     if not np.all(np.isfinite(array)):
@@ -47,9 +60,30 @@ def _arm_frame(tcp: np.ndarray, geometry: DeltaGeometry):
     return radial, tangential, height
 
 
+def _checked_geometry(geometry) -> DeltaGeometry:
+    if not isinstance(geometry, DeltaGeometry):
+        raise ValueError(f"geometry must be a DeltaGeometry (e.g. D4_1100); got {geometry!r}")
+    return geometry
+
+
+def _sphere_centres(theta: np.ndarray, g: DeltaGeometry) -> np.ndarray:
+    """E_i - r e_i, shape (..., 3 arms, 3): the TCP is l from each."""
+    return elbows(theta, g) - g.platform_radius * g.radial
+
+
+def _height_below_joints(tcp: np.ndarray, theta: np.ndarray, g: DeltaGeometry) -> np.ndarray:
+    """Signed distance (m) of ``tcp`` below the plane of the three sphere centres, shape (...)."""
+    c = _sphere_centres(theta, g)
+    normal = np.cross(c[..., 1, :] - c[..., 0, :], c[..., 2, :] - c[..., 0, :])
+    normal = np.where(normal[..., 2:3] > 0.0, -normal, normal)  # pointing down
+    normal = normal / np.linalg.norm(normal, axis=-1, keepdims=True)
+    return np.sum((tcp - c[..., 0, :]) * normal, axis=-1)
+
+
 def _solve(tcp: np.ndarray, geometry: DeltaGeometry):
-    """Elbow-out angles (..., 3) and a mask of arms that reach ``tcp``."""
-    g = geometry
+    """Elbow-out angles (..., 3), masks (..., 3) of arms that reach ``tcp`` and stay within
+    their joint range, and the TCP's distance below the forearms' upper joints (...)."""
+    g = _checked_geometry(geometry)
     radial, tangential, z = _arm_frame(tcp, g)
     x = radial + g.platform_radius - g.base_radius  # platform joint relative to the motor axis
     a = -2.0 * g.upper_arm * x
@@ -66,14 +100,18 @@ def _solve(tcp: np.ndarray, geometry: DeltaGeometry):
     theta = np.where(np.cos(other) > np.cos(theta), other, theta)
     theta = (theta + np.pi) % (2.0 * np.pi) - np.pi
     within = (theta >= g.joint_min) & (theta <= g.joint_max)
-    return theta, reach, within
+    below = _height_below_joints(tcp, theta, g)
+    return theta, reach, within, below
+
+
+def _inside(reach, within, below) -> np.ndarray:
+    return np.all(reach & within, axis=-1) & (below >= SINGULAR_MARGIN)
 
 
 def is_reachable(tcp, geometry: DeltaGeometry = D4_1100) -> np.ndarray:
-    """True where every arm reaches ``tcp`` (m) within its joint range; shape (...)."""
+    """True where ``tcp`` (m) is in the workspace (see the module docstring); shape (...)."""
     tcp = _as_points("tcp", tcp, "m")
-    _, reach, within = _solve(tcp, geometry)
-    return np.all(reach & within, axis=-1)
+    return _inside(*_solve(tcp, geometry)[1:])
 
 
 def inverse_kinematics(tcp, geometry: DeltaGeometry = D4_1100) -> np.ndarray:
@@ -94,8 +132,10 @@ def inverse_kinematics(tcp, geometry: DeltaGeometry = D4_1100) -> np.ndarray:
     Raises
     ------
     ValueError
-        If an arm cannot reach a point, or only outside
-        [joint_min, joint_max]; the message names the first such point.
+        If a point is outside the workspace: an arm cannot reach it, or
+        only outside [joint_min, joint_max], or it lies above (or within
+        :data:`SINGULAR_MARGIN` below) the forearms' upper joints; the
+        message names the first such point and the reason.
 
     Examples
     --------
@@ -106,20 +146,30 @@ def inverse_kinematics(tcp, geometry: DeltaGeometry = D4_1100) -> np.ndarray:
     Traceback (most recent call last):
     ...
     ValueError: tcp [2.0, 0.0, -1.0] m is outside the workspace: arm 0 cannot reach it ...
+    >>> inverse_kinematics([0.0, 0.0, 1.0])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: tcp [0.0, 0.0, 1.0] m is outside the workspace: it lies 0.857 m above the forearms' upper joints ...
     """
     tcp = _as_points("tcp", tcp, "m")
-    theta, reach, within = _solve(tcp, geometry)
-    bad = ~np.all(reach & within, axis=-1)
+    theta, reach, within, below = _solve(tcp, geometry)
+    bad = ~_inside(reach, within, below)
     if np.any(bad):
         index = tuple(np.argwhere(np.atleast_1d(bad))[0]) if tcp.ndim > 1 else ()
         point, arm_reach, arm_within = tcp[index], reach[index], within[index]
         if not np.all(arm_reach):
             arm = int(np.argmin(arm_reach))
             why = f"arm {arm} cannot reach it (no elbow position is {geometry.forearm} m from its forearm joint)"
-        else:
+        elif not np.all(arm_within):
             arm = int(np.argmin(arm_within))
             why = (f"arm {arm} would need {np.degrees(theta[index][arm]):.1f} deg, outside the joint "
                    f"range [{np.degrees(geometry.joint_min):.0f}, {np.degrees(geometry.joint_max):.0f}] deg")
+        else:
+            height = float(below[index])
+            where = f"{-height:.3g} m above" if height < 0.0 else f"only {height:.2g} m below"
+            why = (f"it lies {where} the forearms' upper joints (the platform hangs at least "
+                   f"{SINGULAR_MARGIN:g} m below them; above, the forearms would point up, another "
+                   f"assembly of the robot; level with them they lie flat, a singular pose)")
         count = int(np.count_nonzero(bad))
         raise ValueError(
             f"tcp {np.round(point, 6).tolist()} m is outside the workspace: {why}"
@@ -131,7 +181,7 @@ def inverse_kinematics(tcp, geometry: DeltaGeometry = D4_1100) -> np.ndarray:
 def elbows(theta, geometry: DeltaGeometry = D4_1100) -> np.ndarray:
     """Elbow positions E_i (m) for arm angles ``theta`` (..., 3): shape (..., 3 arms, 3)."""
     theta = _as_points("theta", theta, "rad")
-    g = geometry
+    g = _checked_geometry(geometry)
     reach = g.base_radius + g.upper_arm * np.cos(theta)
     return reach[..., None] * g.radial + (-g.upper_arm * np.sin(theta))[..., None] * np.array([0.0, 0.0, 1.0])
 
@@ -152,14 +202,14 @@ def forward_kinematics(theta, geometry: DeltaGeometry = D4_1100) -> np.ndarray:
     True
     """
     theta = _as_points("theta", theta, "rad")
-    g = geometry
+    g = _checked_geometry(geometry)
     outside = (theta < g.joint_min) | (theta > g.joint_max)
     if np.any(outside):
         value = theta[outside][0]
         raise ValueError(
             f"theta must lie in [{g.joint_min:.6g}, {g.joint_max:.6g}] rad; got {value!r}"
         )
-    centres = elbows(theta, g) - g.platform_radius * g.radial  # spheres of radius l
+    centres = _sphere_centres(theta, g)  # spheres of radius l
     c1, c2, c3 = centres[..., 0, :], centres[..., 1, :], centres[..., 2, :]
     d = np.linalg.norm(c2 - c1, axis=-1, keepdims=True)
     ex = (c2 - c1) / d

@@ -50,7 +50,6 @@ __all__ = [
     "keyframe_track",
     "install_viewer",
     "viewer_script_path",
-    "iframe",
     "VIEWER_SUBPATH",
     "meshcat_geometry",
 ]
@@ -226,7 +225,7 @@ class SceneRecorder:
             out.append(self._tree.animation)
         return out
 
-    def html(self, viewer: str = "shared", overlay: str = "") -> str:
+    def html(self, viewer: str = "shared", legend: str = "", info: dict | None = None) -> str:
         """The scene as a standalone page, like ``Visualizer.static_html()``.
 
         Parameters
@@ -236,9 +235,24 @@ class SceneRecorder:
             anywhere); ``"shared"`` references ``../meshcat/main.min.js``, the
             book's one copy relative to a chapter page; any other string is
             used as the script URL.
-        overlay : str
-            Plain text shown over the scene's top-left corner (e.g. the
-            deflection scale); lines split at newlines.
+        legend : str
+            Plain text (lines split at newlines) in a collapsed "About this
+            scene" box over the scene's bottom-left corner.
+        info : dict, optional
+            JSON-able facts about the scene, published to scripts and tests
+            as ``window.elastolabScene.info``.
+
+        Notes
+        -----
+        Besides replaying the commands, the page
+
+        * starts its animation at the wall-clock time modulo the clip's
+          length, so that every scene of a page plays in step;
+        * draws only while it is on screen (an IntersectionObserver);
+        * counts the frames it draws: ``window.elastolabScene`` holds
+          ``frames`` and the animation ``time`` (s) of the last one, and the
+          hosting ``<iframe>`` gets them as ``data-frames`` / ``data-time``
+          (the ready signal the browser tests wait for).
         """
         if viewer == "inline":
             script = "<script>" + viewer_script_path().read_text(encoding="utf-8") + "</script>"
@@ -246,27 +260,31 @@ class SceneRecorder:
             url = "../" + VIEWER_SUBPATH if viewer == "shared" else viewer
             script = f'<script src="{html_escape.escape(url)}" onerror="viewerMissing(this.src)"></script>'
         payload = json.dumps([base64.b64encode(c).decode("ascii") for c in self.commands()])
-        lines = "<br>".join(html_escape.escape(line) for line in overlay.splitlines())
-        note = f'<div id="overlay">{lines}</div>' if lines else ""
-        return _PAGE.format(script=script, commands=payload, overlay=note)
+        lines = "<br>".join(html_escape.escape(line) for line in legend.splitlines())
+        note = (f'<details id="legend"><summary>About this scene</summary><p>{lines}</p></details>'
+                if lines else "")
+        return _PAGE.format(script=script, commands=payload, legend=note,
+                            info=json.dumps(info or {}).replace("</", "<\\/"))
 
 
 _PAGE = """<!DOCTYPE html>
-<html>
-<head><meta charset="utf-8"><title>MeshCat</title>
+<html lang="en">
+<head><meta charset="utf-8"><title>3D scene</title>
 <style>
 body {{ margin: 0; }}
 #meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
-#overlay {{ position: absolute; left: 8px; top: 6px; font: 13px/1.35 sans-serif; color: #fff;
-  background: rgba(0, 0, 0, 0.45); padding: 4px 8px; border-radius: 4px; pointer-events: none; }}
+#legend {{ position: absolute; left: 6px; bottom: 6px; max-width: calc(100% - 24px); font: 13px/1.35 sans-serif;
+  color: #fff; background: rgba(0, 0, 0, 0.6); padding: 3px 8px; border-radius: 4px; }}
+#legend summary {{ cursor: pointer; }}
+#legend p {{ margin: 4px 0 2px; }}
 </style></head>
 <body>
-<div id="meshcat-pane"></div>{overlay}
+<div id="meshcat-pane"></div>{legend}
 <script>
 function viewerMissing(src) {{
   document.getElementById("meshcat-pane").innerHTML = "<p style='font:14px sans-serif;padding:7em 1em 1em'>" +
     "The meshcat viewer was not found at " + src + ". In the book it is copied there at build time; " +
-    "in Jupyter call <code>elastolab.delta.set_viewer('inline')</code> and run the cell again.</p>";
+    "in Jupyter call <code>elastolab.presentation.delta.set_viewer('inline')</code> and run the cell again.</p>";
 }}
 </script>
 {script}
@@ -277,19 +295,24 @@ if (typeof MeshCat !== "undefined") {{
     const bytes = Uint8Array.from(atob(text), (c) => c.charCodeAt(0));
     viewer.handle_command_bytearray(bytes);
   }}
+  (function () {{
+    const animator = viewer.animator, draw = viewer.render.bind(viewer), host = window.frameElement;
+    const state = window.elastolabScene = {{ frames: 0, time: 0, visible: true, info: {info} }};
+    if (animator.duration > 0) animator.seek((Date.now() / 1000) % animator.duration);
+    new IntersectionObserver((entries) => {{
+      state.visible = entries[entries.length - 1].isIntersecting;
+      if (state.visible) viewer.set_dirty();
+    }}).observe(document.getElementById("meshcat-pane"));
+    viewer.render = function () {{
+      if (!state.visible) return;  // off screen: keep the frame owed, draw it when seen again
+      draw();
+      state.frames += 1;
+      state.time = animator.time;
+      if (host) {{ host.dataset.frames = state.frames; host.dataset.time = animator.time.toFixed(3); }}
+    }};
+  }})();
 }}
 </script>
 </body>
 </html>
 """
-
-
-def iframe(page: str, height: int = 480) -> str:
-    """HTML of an ``<iframe srcdoc=...>`` holding ``page``: keeps the viewer's globals
-    away from the host page (require.js on widget pages breaks a bare MeshCat)."""
-    escaped = page.replace("&", "&amp;").replace('"', "&quot;")
-    return (
-        f'<div class="elastolab-meshcat" style="height: {int(height)}px; width: 100%; resize: vertical; '
-        f'overflow: hidden"><iframe srcdoc="{escaped}" style="width: 100%; height: 100%; border: none" '
-        f'title="3D scene (meshcat)"></iframe></div>'
-    )

@@ -9,13 +9,17 @@ One robot is a subtree ``/meshcat/<name>`` of a :class:`SceneRecorder`:
   (the parallelogram forearm rods), ``platform``, ``shaft_outer`` /
   ``shaft_inner`` (the telescopic fourth-axis shaft), and, below the
   platform, ``platform/tool/spring/<k>`` (the bending beam in segments) and
-  ``platform/tool/mass``.
+  ``platform/tool/mass``;
+* the swing trace (:func:`add_trace`): the spring tip's drawn positions over
+  the time after arrival, a ribbon hanging below the load at the arrival
+  point, time running down.
 
 The spring bends in the direction of travel like a cantilever with a tip
 load, w(s) = delta (3 (s/l_s)^2 - (s/l_s)^3) / 2, with the tip deflection
 delta = ``deflection_scale`` * (y - u): a few millimetres would be
 invisible at the robot's scale, so they are drawn enlarged and the scale is
-stated on screen.
+stated on screen.  Each segment is stretched to the chord it spans, so a
+large drawn deflection bends the strip without gaps.
 """
 
 from __future__ import annotations
@@ -32,7 +36,8 @@ from .geometry import DeltaGeometry
 from .kinematics import elbows, inverse_kinematics
 from .recorder import meshcat_geometry as g
 
-__all__ = ["LoadDrawing", "RobotPoses", "robot_poses", "add_robot", "pose_robot", "set_camera"]
+__all__ = ["LoadDrawing", "RobotPoses", "robot_poses", "add_robot", "pose_robot", "trace_points", "add_trace",
+           "set_camera", "set_background"]
 
 
 @dataclass(frozen=True)
@@ -89,6 +94,7 @@ class LoadDrawing:
 
 
 _FLANGE = 0.05  # m from the platform centre down to the spring clamp
+_TRACE_GAP = 0.015  # m between the resting mass and the top of the swing trace
 _GREY, _DARK, _STEEL, _FRAME = 0xD8DCE0, 0x3A3F44, 0x8FA3B8, 0x9AA0A6
 
 
@@ -134,8 +140,9 @@ class RobotPoses:
     """Positions (N, 3) and quaternions (N, 4) of the moving nodes, in their parents' frames.
 
     ``nodes`` maps a node path (relative to the robot) to a dict with keys
-    ``"position"`` and ``"quaternion"``; ``theta`` holds the arm angles
-    (N, 3) in rad that produced them.
+    ``"position"`` and ``"quaternion"`` (the spring segments also
+    ``"scale"``, their stretch); ``theta`` holds the arm angles (N, 3) in
+    rad that produced them.
     """
 
     nodes: dict
@@ -153,8 +160,10 @@ def _spring_poses(tip, drawing: LoadDrawing, load: ElasticLoad) -> dict:
         dw = w[:, k + 1] - w[:, k]
         centre = np.stack([0.5 * (w[:, k] + w[:, k + 1]), np.zeros_like(dw),
                            np.full_like(dw, -_FLANGE - ls * (xi[k] + xi[k + 1]) / 2.0)], -1)
+        stretch = np.hypot(dw, ls / n) / (ls / n)
         nodes[f"platform/tool/spring/{k}"] = {
-            "position": centre, "quaternion": _quaternions(_rot_y(np.arctan2(-dw, ls / n)))}
+            "position": centre, "quaternion": _quaternions(_rot_y(np.arctan2(-dw, ls / n))),
+            "scale": np.stack([np.ones_like(dw), np.ones_like(dw), stretch], -1)}
     slope = np.arctan2(-1.5 * tip / ls, 1.0)  # tip slope of the cantilever line
     half = 0.5 * drawing.mass_height(load)
     down = np.stack([-np.sin(slope), np.zeros_like(slope), -np.cos(slope)], -1)  # Ry(slope) (0,0,-1)
@@ -182,8 +191,13 @@ def robot_poses(tcp, geometry: DeltaGeometry, drawn_deflection=None, drawing=Non
     ValueError
         If a TCP position is outside the workspace (from the inverse kinematics).
     """
+    theta = inverse_kinematics(tcp, geometry)  # checks tcp and geometry
     tcp = np.atleast_2d(np.asarray(tcp, dtype=float))
-    theta = inverse_kinematics(tcp, geometry)
+    theta = np.atleast_2d(theta)
+    if drawn_deflection is not None:
+        check.instance("drawing", drawing, LoadDrawing)
+        check.instance("load", load, ElasticLoad)
+        drawn_deflection = check.real_array("drawn_deflection", drawn_deflection, "m")
     elbow = elbows(theta, geometry)  # (N, 3, 3)
     nodes = {}
     for i in range(3):
@@ -205,6 +219,61 @@ def robot_poses(tcp, geometry: DeltaGeometry, drawn_deflection=None, drawing=Non
     if drawn_deflection is not None:
         nodes.update(_spring_poses(drawn_deflection, drawing, load))
     return RobotPoses(nodes, theta)
+
+
+def _trace_top(drawing: LoadDrawing, load: ElasticLoad) -> float:
+    """z (m, tool frame) of the trace's top: just below the resting mass."""
+    return -_FLANGE - drawing.spring_length - drawing.mass_height(load) - _TRACE_GAP
+
+
+def trace_points(tip, progress, drawing: LoadDrawing, load: ElasticLoad, length: float) -> np.ndarray:
+    """Points (K, 3) of the swing trace in the tool frame at rest, in m.
+
+    Parameters
+    ----------
+    tip : array_like, shape (K,)
+        Drawn (already scaled) tip deflection along x, in m.
+    progress : array_like, shape (K,)
+        Time after arrival as a fraction of the traced window, 0..1: the
+        trace runs down by ``length`` over the window.
+    drawing, load
+        Fix where the resting mass ends (the trace starts below it).
+    length : float
+        Height of the whole trace, in m.
+
+    Examples
+    --------
+    >>> from elastolab import TESTBED
+    >>> p = trace_points([0.0, 0.01], [0.0, 1.0], LoadDrawing(), TESTBED, length=0.2)
+    >>> p[:, 0].tolist(), round(float(p[0, 2] - p[1, 2]), 6)
+    ([0.0, 0.01], 0.2)
+    """
+    tip, progress = np.asarray(tip, dtype=float), np.asarray(progress, dtype=float)
+    z = _trace_top(drawing, load) - length * progress
+    return np.stack([tip, np.zeros_like(tip), z], -1)
+
+
+def add_trace(scene, points: np.ndarray, color: int, width: float = 0.006) -> None:
+    """Draw ``points`` (K, 3) as a ribbon ``width`` m wide, and the zero line beside it, into ``scene``.
+
+    The ribbon lies in the x-z plane (the plane of the swing), so the
+    default views, which look from -y, see it face on; it is ``width``
+    wide across its own direction, so a fast swing stays as visible as
+    a slow drift.
+    """
+    tangent = np.gradient(points, axis=0)
+    across = np.stack([-tangent[:, 2], np.zeros(len(points)), tangent[:, 0]], -1)
+    length = np.linalg.norm(across, axis=-1, keepdims=True)
+    across = np.where(length > 0.0, across / np.where(length > 0.0, length, 1.0), [1.0, 0.0, 0.0])
+    half = 0.5 * width * across
+    vertices = np.concatenate([points - half, points + half])  # one edge, then the other
+    k = np.arange(len(points) - 1)
+    n = len(points)
+    faces = np.concatenate([np.stack([k, k + n, k + 1], -1), np.stack([k + 1, k + n, k + n + 1], -1)])
+    _mesh(scene, "ribbon", g.TriangularMeshGeometry(vertices, faces), color)
+    top, bottom = points[0, 2], points[-1, 2]
+    _mesh(scene, "zero", g.Box([0.0015, 0.0015, abs(top - bottom)]), _DARK,
+          _matrix(translation=[0.0, 0.004, 0.5 * (top + bottom)]), opacity=0.6)
 
 
 def _mesh(scene, path, geometry, color, transform=np.eye(4), opacity=1.0):
@@ -262,19 +331,33 @@ def pose_robot(scene, poses: RobotPoses, frame: int = 0) -> None:
     """Set every moving node of the robot in ``scene`` to sample ``frame`` of ``poses``."""
     for path, values in poses.nodes.items():
         rotation = Rotation.from_quat(values["quaternion"][frame]).as_matrix()
+        if "scale" in values:
+            rotation = rotation * values["scale"][frame]  # R @ diag(scale)
         scene[path].set_transform(_matrix(rotation, values["position"][frame]))
 
 
-def set_camera(scene, target, position) -> None:
-    """Look at ``target`` from ``target + position`` (m, world, z up).
+def set_camera(scene, target, position, zoom: float = 1.0) -> None:
+    """Look at ``target`` from ``target + position / zoom`` (m, world, z up).
 
     meshcat's orbit controls always turn about the world origin, so the
-    scene (everything under ``/meshcat``) is shifted by ``-target`` and the
-    camera placed at ``position``; meshcat's grid, which would then cut
-    through the robots, is hidden (each robot brings its own floor).
+    scene (everything under ``/meshcat``) is scaled by ``zoom`` about
+    ``target`` and shifted to put ``target`` at the origin, and the camera
+    is placed at ``position``: the same picture as a camera ``zoom`` times
+    closer, with the orbit centred on the target.  Animating the root's
+    position and scale (see :func:`~.animation.animate_moves`) moves the
+    camera in a clip.  meshcat's grid, which would cut through the robots,
+    is hidden (each robot brings its own floor).
     """
-    scene["/meshcat"].set_transform(_matrix(translation=-np.asarray(target, dtype=float)))
+    root = np.diag([zoom, zoom, zoom, 1.0])
+    root[:3, 3] = -zoom * np.asarray(target, dtype=float)
+    scene["/meshcat"].set_transform(root)
     scene["/Grid"].set_property("visible", False)
     scene["/Axes"].set_property("visible", False)
     x, y, z = (float(v) for v in position)
     scene["/Cameras/default/rotated/<object>"].set_property("position", [x, z, -y])  # y-up camera frame
+
+
+def set_background(scene, top=(0.94, 0.95, 0.97), bottom=(0.72, 0.75, 0.80)) -> None:
+    """A light grey gradient behind the scene (meshcat's default sky blue swallows the blue method)."""
+    scene["/Background"].set_property("top_color", list(top))
+    scene["/Background"].set_property("bottom_color", list(bottom))
