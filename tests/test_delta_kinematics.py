@@ -120,3 +120,76 @@ def test_forward_kinematics_rejects_an_impossible_assembly():
 def test_geometry_validates(field, value):
     with pytest.raises(ValueError, match=field):
         DeltaGeometry(**{field: value})
+
+
+def _axis_height(theta):
+    """Closed form on the central axis (all arms at theta): the TCP z of the robot's assembly."""
+    rho = G.base_radius - G.platform_radius + G.upper_arm * math.cos(theta)
+    return -G.upper_arm * math.sin(theta) - math.sqrt(G.forearm**2 - rho**2)
+
+
+@pytest.mark.parametrize("limit, inside", [(G.joint_min, -1e-6), (G.joint_max, 1e-6)])
+def test_workspace_edge_on_the_axis_just_inside_and_outside(limit, inside):
+    """At the arms' joint limits the axis leaves the workspace: 1 um inside works, 1 um outside raises."""
+    z = _axis_height(limit)
+    theta = inverse_kinematics([0.0, 0.0, z + inside])
+    np.testing.assert_allclose(forward_kinematics(theta), [0.0, 0.0, z + inside], atol=1e-10)
+    assert is_reachable([0.0, 0.0, z + inside])
+    with pytest.raises(ValueError, match=r"tcp \[0.0, 0.0, .*\] m is outside the workspace: arm 0 would need"):
+        inverse_kinematics([0.0, 0.0, z - inside])
+    assert not is_reachable([0.0, 0.0, z - inside])
+
+
+def test_point_above_the_base_is_refused_not_mirrored():
+    """[0, 0, 1] (above the base) has elbow-out angles whose forward kinematics is the point below."""
+    with pytest.raises(ValueError, match=r"tcp \[0.0, 0.0, 1.0\] m is outside the workspace: it lies .* m above "
+                                         r"the forearms' upper joints"):
+        inverse_kinematics([0.0, 0.0, 1.0])
+    assert not is_reachable([0.0, 0.0, 1.0])
+
+
+def test_mirror_of_every_reachable_point_is_refused():
+    """Reflect reachable points about the plane of the forearms' upper joints: the mirrored point meets the
+    same constraints (the same angles solve them), so only the assembly check can refuse it."""
+    points = envelope_points(4, 8, 3)
+    theta = inverse_kinematics(points)
+    c = elbows(theta) - G.platform_radius * G.radial  # (N, 3 arms, 3)
+    normal = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
+    normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
+    mirrored = points - 2.0 * np.sum((points - c[:, 0]) * normal, axis=-1, keepdims=True) * normal
+    joints = mirrored[:, None, :] + G.platform_radius * G.radial[None]
+    np.testing.assert_allclose(np.linalg.norm(joints - elbows(theta), axis=-1), G.forearm, rtol=1e-9)
+    assert not is_reachable(mirrored).any()
+    for p in mirrored[:5]:
+        with pytest.raises(ValueError, match="above the forearms' upper joints"):
+            inverse_kinematics(p)
+
+
+@settings(max_examples=300, deadline=None)
+@given(x=st.floats(-2.0, 2.0), y=st.floats(-2.0, 2.0), z=st.floats(-2.5, 1.5))
+def test_any_point_either_raises_or_round_trips(x, y, z):
+    """Every point of a box far larger than the robot: the angles returned put the TCP there, or it raises."""
+    p = np.array([x, y, z])
+    try:
+        theta = inverse_kinematics(p)
+    except ValueError as error:
+        assert "is outside the workspace" in str(error) and not is_reachable(p)
+        return
+    assert is_reachable(p)
+    np.testing.assert_allclose(forward_kinematics(theta), p, atol=1e-9)
+
+
+@pytest.mark.parametrize("function", [inverse_kinematics, forward_kinematics, elbows, is_reachable])
+@pytest.mark.parametrize("value", [None, "x", True, [True, False, True], [0.0, "a", 1.0], [[0.0, 0.0], [0.0]]])
+def test_bad_array_types_name_the_parameter(function, value):
+    name = "tcp" if function in (inverse_kinematics, is_reachable) else "theta"
+    with pytest.raises(ValueError, match=rf"{name} must be an array of real numbers"):
+        function(value)
+
+
+@pytest.mark.parametrize("function, point", [(inverse_kinematics, [0.0, 0.0, -1.0]), (is_reachable, [0.0, 0.0, -1.0]),
+                                             (forward_kinematics, [0.3, 0.3, 0.3]), (elbows, [0.3, 0.3, 0.3])])
+@pytest.mark.parametrize("geometry", [None, "D4-1100", 1.0])
+def test_bad_geometry_is_named(function, point, geometry):
+    with pytest.raises(ValueError, match="geometry must be a DeltaGeometry"):
+        function(point, geometry)

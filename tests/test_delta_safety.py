@@ -134,7 +134,7 @@ def test_scenes_and_explorer_need_no_server(server_forbidden):
     for viewer in ("shared", "inline"):
         assert "MeshCat.Viewer" in scene.html(viewer)
     explorer = delta.live_explorer(["solid"], after=0.2)
-    explorer.mass.value = 0.4
+    explorer.set(mass=0.4)
     assert explorer.scene is not None
     assert {p.pid for p in psutil.Process().children(recursive=True)} <= children_before
     assert public_listeners(os.getpid()) == []
@@ -144,7 +144,7 @@ CHAPTER_LIKE_CELLS = [
     "import os\nfrom elastolab.presentation import delta",
     "scene = delta.show_move('solid', slow_motion=2.0)\nassert scene.moves[0].residual > 10\nscene",
     "delta.compare_moves(['solid', 'fbc', 'fbc_damping'], after=0.5)",
-    "explorer = delta.live_explorer(after=0.3)\nexplorer.mass.value = 0.5\nexplorer",
+    "explorer = delta.live_explorer(after=0.3)\nexplorer.set(mass=0.5)\nexplorer",
     "print(os.getpid())",
 ]
 
@@ -160,7 +160,9 @@ def test_notebook_run_like_nbval_leaves_no_server_and_listens_only_on_loopback(t
         listening = listeners(kernel_pid)
         psutil.Process(kernel_pid).kill()  # as nbval does at the end: nothing may survive it
     assert listening and not [entry for entry in listening if is_public(entry[1])]  # the kernel's own ZMQ ports
-    html_outputs = [o for c in nb.cells for o in c.outputs if "text/html" in o.get("data", {})]
-    assert len(html_outputs) >= 2 and all("<iframe srcdoc=" in o["data"]["text/html"] for o in html_outputs)
+    html_outputs = [o["data"]["text/html"] for c in nb.cells for o in c.outputs if "text/html" in o.get("data", {})]
+    scenes = [h for h in html_outputs if "<iframe" in h]
+    assert len(scenes) == 2 and all("data-srcdoc=" in h for h in scenes)  # book mode: no Jupyter server
+    assert any("Live 3D explorer (needs a running kernel)" in h for h in html_outputs)
     assert not psutil.pid_exists(kernel_pid) or psutil.Process(kernel_pid).status() == psutil.STATUS_ZOMBIE
     assert meshcat_servers(started) == []

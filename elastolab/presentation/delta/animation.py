@@ -68,6 +68,7 @@ _ROBOT_RATE = 60.0  # Hz: keyframes of the arms (linear interpolation in between
 _SPRING_KEYS_PER_PERIOD = 16
 _MIN_SPRING_RATE = 120.0  # Hz
 _LOOPS = 10_000  # the clip repeats (practically) forever; the viewer's reset/play restart it
+_MAX_LEAD = 10.0  # s
 _FLIGHT = 0.25  # s of the clip's (simulated) time the camera takes from the robot to the load
 _FLIGHT_KEYS = 12
 _HALF_FOV = math.radians(75.0 / 2)  # meshcat's perspective camera
@@ -105,7 +106,7 @@ class SceneView:
         The spring deflection y - u (and the trace) is drawn this many times
         larger (> 0; 20 makes the paper's 5 mm swing 10 cm).
     lead : float
-        Time at rest shown before the move starts, in s (>= 0).
+        Time at rest shown before the move starts, in s, 0..10.
     camera : {"robot_then_load", "robot", "load"}
         The robot in context during the move, then a flight to a close-up of
         the gripper and the load after arrival; or one of the two views
@@ -142,9 +143,11 @@ class SceneView:
     def __post_init__(self):
         for name, value in (("slow_motion", check.positive("slow_motion", self.slow_motion)),
                             ("deflection_scale", check.positive("deflection_scale", self.deflection_scale)),
-                            ("lead", check.non_negative("lead", self.lead, "s")),
+                            ("lead", check.finite("lead", self.lead, "s")),
                             ("trace_length", check.positive("trace_length", self.trace_length, "m"))):
             object.__setattr__(self, name, value)
+        if not 0.0 <= self.lead <= _MAX_LEAD:
+            raise ValueError(f"lead must be in [0, {_MAX_LEAD:g}] s (time at rest shown before the move); got {self.lead!r}")
         check.choice("camera", self.camera, CAMERAS)
         height = check.integer_at_least("height", self.height, 200)
         if height > 2000:
@@ -186,7 +189,7 @@ class Move:
 def _residual_text(residual: float) -> str:
     if math.isnan(residual):
         return ""
-    return f"residual {residual:.3g} m/s^2" if residual >= 1e-3 else "residual < 0.001 m/s^2"
+    return f"residual {residual:.3g} m/s²" if residual >= 1e-3 else "residual < 0.001 m/s²"
 
 
 class MoveScene:
@@ -389,7 +392,7 @@ def animate_moves(
         raise ValueError(f"methods must be a non-empty sequence of names in {list(METHODS)}; got {methods!r}")
     for method in methods:
         check.choice("method", method, METHODS)
-    check.instance("load", load, ElasticLoad)
+    check.instance("load", load, ElasticLoad, "an ElasticLoad")
     duration = check.positive("duration", duration, "s")
     distance = check.finite("distance", distance, "m")
     after = check.non_negative("after", after, "s")
@@ -484,7 +487,7 @@ def _notes(load, distance, duration, after, view, design_load, left_out, tour) -
     mismatch = "" if design_load == load else f" (the designs assume {design_load.mass * 1e3:.0f} g)"
     sentences = [
         f"{distance:g} m in T = {duration:g} s, then {after:g} s at rest, mass {load.mass * 1e3:.0f} g{mismatch}, {speed}",
-        f"The spring's deflection y - u is drawn {view.deflection_scale:g}x enlarged",
+        f"The spring's deflection y − u is drawn {view.deflection_scale:g}x enlarged",
     ]
     if tour:
         sentences.append("The camera shows the robot during the move, then flies in to the gripper and the load")

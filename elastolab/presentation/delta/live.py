@@ -44,7 +44,7 @@ class LiveExplorer:
     """
 
     def __init__(self, methods: Sequence[str], load: ElasticLoad, values: dict, scene_options: dict):
-        self.methods = tuple(methods)
+        self.methods = methods  # checked by animate_moves
         self.load = load
         self.scene_options = scene_options
         self.values = dict(values)
