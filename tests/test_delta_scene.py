@@ -99,6 +99,9 @@ def test_one_lazy_figure_per_method_in_a_wrapping_row(scene, pages):
     block = scene.html("shared")
     assert block.count("<figure") == 3 and block.count("<iframe") == 3
     assert block.count('loading="lazy"') == 3 and "srcdoc=" not in block.replace("data-srcdoc=", "")
+    # an origin, hence a process, of its own: a scene drawing does not hold up the page
+    assert block.count('sandbox="allow-scripts allow-downloads"') == 3
+    assert "frame.dataset.frames = signal.frames" in block  # the scenes' ready signal lands on their iframes
     assert "display: flex; flex-wrap: wrap" in block and "flex: 1 1 300px" in block  # stacked below 2 x 300 px
     assert "IntersectionObserver" in block  # Chromium does not lazy-load srcdoc itself
     stored = [html.unescape(s) for s in re.findall(r'data-srcdoc="([^"]*)"', block)]
@@ -438,7 +441,7 @@ def test_install_viewer_copies_the_wheel_bundle(tmp_path):
 
 def test_page_publishes_its_ready_signal_and_facts(scene, pages):
     page = pages["solid"]
-    assert "window.elastolabScene" in page and "host.dataset.frames" in page
+    assert "window.elastolabScene" in page and "postMessage({ elastolabScene: { frames: state.frames" in page
     assert "animator.seek((Date.now() / 1000) % animator.duration)" in page  # scenes of a page play in step
     info = json.loads(re.search(r"info: (\{.*?\}) \}", page).group(1))
     assert info == json.loads(json.dumps(scene.info[0]))

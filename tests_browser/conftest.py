@@ -91,8 +91,8 @@ def browser_context():
             args=CHROMIUM_FLAGS,
             viewport=DESKTOP,
         )
-        # Element queries on pages with animated software-WebGL scenes can wait long (2 cores).
-        context.set_default_timeout(120_000)
+        # A bound on any wait, not a delay: the tests wait on explicit signals (see test_pages.py).
+        context.set_default_timeout(60_000)
         context.offline_requests = []
 
         def guard(route):

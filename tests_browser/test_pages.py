@@ -8,24 +8,30 @@ For each page (desktop width, light theme, then phone width, dark theme):
   text stays readable as shown (contrast);
 - every math element is typeset by the local MathJax, without a TeX error;
 - every ipywidget view is rendered with content (its initial state from the build);
-- every meshcat iframe draws a non-blank canvas, and its animation advances;
+- every 3D scene is an iframe that loads lazily, with a title and a figure caption; the first one
+  of a page, scrolled to, signals drawn frames (``data-frames``, its ready signal), is not blank,
+  plays (the animation time advances), and is drawn as its animation says: the robot moves during
+  the move, and the camera's close-up of the load has the zoom the scene states;
+- at phone width the 3D scenes stack within the screen;
 - a full-page screenshot is saved under ``_build/screenshots/``.
 """
 
 from __future__ import annotations
 
+import base64
 import io
+import re
+from urllib.parse import urljoin
 
 import numpy as np
 from PIL import Image
-from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
-from conftest import PHONE
+from conftest import PHONE, SITE
 
-# Pages with several animated meshcat scenes keep a software-rendered WebGL busy on the page's
-# own thread (srcdoc iframes share it): element queries can wait that long on 2 loaded cores.
-LOAD_TIMEOUT_MS = 120_000
-ANIMATION_CHECKS = 6  # screenshots 0.7 s apart until the 3D scene shows a new frame
+# Every wait is on an explicit signal (the load event, MathJax's promise, rendered widgets, a scene's
+# data-frames counter); this only bounds how long a wait may take before it counts as a failure
+# (software WebGL on 2 cores shared with other work draws slowly).
+LOAD_TIMEOUT_MS = 60_000
 # WCAG's minimum contrast for graphics. Measured as shown (scaled to the column, antialiased),
 # labels drawn at 6:1 in the PNG measure about 3.5:1; the transparent mid-grey style the course
 # first had measured 2.5-2.8:1 on the dark-mode image card, and fails.
@@ -47,10 +53,10 @@ def _open(context, base_url, page_path, viewport=None, color_scheme="light"):
         page.set_viewport_size(viewport)
     page.emulate_media(color_scheme=color_scheme)
     page.goto(f"{base_url}/{page_path}", wait_until="load", timeout=LOAD_TIMEOUT_MS)
-    try:  # a settling heuristic only: the checks below wait for what they need themselves
-        page.wait_for_load_state("networkidle", timeout=10_000)
-    except PlaywrightTimeout:
-        pass
+    redirect = re.search(r'http-equiv="Refresh" content="0; url=([^"]+)"', (SITE / page_path).read_text())
+    if redirect:  # e.g. index.html -> book/intro.html: the checks are for the page it leads to
+        target = urljoin(f"{base_url}/{page_path}", redirect.group(1))
+        page.wait_for_url(target, wait_until="load", timeout=LOAD_TIMEOUT_MS)
     return page, errors
 
 
@@ -97,7 +103,7 @@ def _luminance(rgb: np.ndarray) -> np.ndarray:
     return linear @ np.array([0.2126, 0.7152, 0.0722])
 
 
-def _ink_contrast(png: bytes) -> float:
+def _ink_contrast(image: Image.Image) -> float:
     """Contrast of a figure's darkest ink (text, axes) against its background, as rendered.
 
     The background is the most common colour of the rendered image (the page showing through a
@@ -105,92 +111,170 @@ def _ink_contrast(png: bytes) -> float:
     face). Returns the WCAG contrast ratio against it that the strongest 0.2 % of the image's
     pixels (at least 50) reach: the labels and ticks, unless those are missing or faint.
     """
-    rgb = np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).reshape(-1, 3)
-    colours, counts = np.unique(rgb, axis=0, return_counts=True)
-    background = colours[np.argmax(counts)] / 255.0
+    rgb = np.asarray(image.convert("RGB")).reshape(-1, 3)
+    packed = (rgb[:, 0].astype(np.int32) << 16) | (rgb[:, 1].astype(np.int32) << 8) | rgb[:, 2]
+    colours, counts = np.unique(packed, return_counts=True)
+    common = colours[np.argmax(counts)]
+    background = np.array([common >> 16, (common >> 8) & 255, common & 255]) / 255.0
     lum, bg = _luminance(rgb / 255.0), float(_luminance(background))
-    ratio = np.sort((np.maximum(lum, bg) + 0.05) / (np.minimum(lum, bg) + 0.05))
-    return float(ratio[-max(50, int(0.002 * ratio.size))])
+    ratio = (np.maximum(lum, bg) + 0.05) / (np.minimum(lum, bg) + 0.05)
+    k = max(50, int(0.002 * ratio.size))
+    return float(np.partition(ratio, ratio.size - k)[ratio.size - k])
+
+
+_IMAGES = """() => Promise.all([...document.querySelectorAll('img')].map(async (i) => {
+    const style = getComputedStyle(i), r = i.getBoundingClientRect();
+    if (style.visibility === 'hidden' || style.display === 'none' || r.width === 0 || r.height === 0) return null;
+    i.loading = 'eager';  // a lazy image off screen loads now
+    try { await i.decode(); } catch (e) { }
+    const figure = !!i.closest('article') && i.naturalWidth > 100;  // figures, not icons
+    const f = i.closest('figure'), c = f && f.querySelector('figcaption');
+    return { src: i.currentSrc || i.src, loaded: i.complete && i.naturalWidth > 0, figure,
+             needsCaption: figure && !i.closest('.widget-subarea'), caption: c ? c.innerText.trim() : '' };
+})).then((all) => all.filter((x) => x))"""
+
+_BOXES = """() => [...document.querySelectorAll('img')].filter((i) => !!i.closest('article') && i.naturalWidth > 100
+    && i.getBoundingClientRect().width > 0).map((i) => { const r = i.getBoundingClientRect();
+    return { src: i.currentSrc || i.src, box: [r.left + scrollX, r.top + scrollY, r.width, r.height] }; })"""
 
 
 def _check_images(page) -> list[str]:
+    """Every visible image loads; every figure outside a widget has a caption."""
     problems = []
-    images = page.locator("img")
-    for i in range(images.count()):
-        image = images.nth(i)
-        if not image.is_visible():
-            continue
-        image.scroll_into_view_if_needed(timeout=LOAD_TIMEOUT_MS)
-        src = image.evaluate("i => i.currentSrc || i.src")
-        try:
-            image.evaluate("i => i.decode()")
-        except Exception:
-            pass
-        if not image.evaluate("i => i.complete && i.naturalWidth > 0"):
-            problems.append(f"image does not load: {src[:80]}")
-            continue
-        is_figure = "i => !!i.closest('article') && i.naturalWidth > 100"  # figures, not icons
-        if image.evaluate(is_figure + " && !i.closest('.widget-subarea')"):
-            caption = image.evaluate("i => { const f = i.closest('figure'); const c = f && f.querySelector('figcaption');"
-                                     " return c ? c.innerText.trim() : ''; }")
-            if not caption:
-                problems.append(f"figure without a caption: {src[:80]}")
-        if image.evaluate(is_figure):
-            contrast = _ink_contrast(image.screenshot(timeout=LOAD_TIMEOUT_MS))
-            if contrast < MIN_CONTRAST:
-                problems.append(f"figure text/axes too faint as shown (contrast {contrast:.1f} < "
-                                f"{MIN_CONTRAST}): {src[:80]}")
+    for image in page.evaluate(_IMAGES):
+        if not image["loaded"]:
+            problems.append(f"image does not load: {image['src'][:80]}")
+        elif image["needsCaption"] and not image["caption"]:
+            problems.append(f"figure without a caption: {image['src'][:80]}")
     return problems
 
 
-def _canvas_pixels(iframe) -> np.ndarray:
-    png = iframe.screenshot(timeout=LOAD_TIMEOUT_MS)
+def _check_contrast(page, screenshot: bytes) -> list[str]:
+    """Figure text stays readable as shown: each figure cut from the page's full screenshot."""
+    shot = Image.open(io.BytesIO(screenshot)).convert("RGB")
+    problems = []
+    for figure in page.evaluate(_BOXES):
+        x, y, w, h = figure["box"]
+        contrast = _ink_contrast(shot.crop((round(x), round(y), round(x + w), round(y + h))))
+        if contrast < MIN_CONTRAST:
+            problems.append(f"figure text/axes too faint as shown (contrast {contrast:.1f} < "
+                            f"{MIN_CONTRAST}): {figure['src'][:80]}")
+    return problems
+
+
+SCENES = "iframe[title^='3D scene']"
+
+
+def _canvas_pixels(element) -> np.ndarray:
+    png = element.screenshot(timeout=LOAD_TIMEOUT_MS)
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
 
 
+def _changed(a: np.ndarray, b: np.ndarray) -> float:
+    """Fraction of pixels that differ visibly between two screenshots of one element."""
+    return float(np.mean(np.abs(a - b).max(axis=2) > 8))
+
+
+def _next_frame(element, frames: int) -> int:
+    """Wait (on the scene's ready signal) until it has drawn more than ``frames`` frames."""
+    element.page.wait_for_function("([f, n]) => +f.dataset.frames > n", arg=[element.element_handle(), frames],
+                                   polling=50, timeout=LOAD_TIMEOUT_MS)
+    return int(element.get_attribute("data-frames"))
+
+
 def _check_3d_views(page) -> list[str]:
+    """Every scene: lazily loaded, titled and captioned.  The first one, loaded: drawn, playing, and
+    drawn as its animation says (the robot moves, the camera closes in on the load)."""
     problems = []
-    frames = page.locator("iframe")
-    for i in range(frames.count()):
-        element = frames.nth(i)
-        element.scroll_into_view_if_needed(timeout=LOAD_TIMEOUT_MS)
-        frame = element.element_handle().content_frame()
-        if frame is None:
-            problems.append(f"iframe {i} has no document")
-            continue
-        frame.wait_for_load_state("load", timeout=LOAD_TIMEOUT_MS)
-        if not frame.evaluate("() => !!(window.MeshCat || document.querySelector('script[src*=\"meshcat\"]'))"):
-            continue
-        try:
-            frame.wait_for_selector("canvas", timeout=LOAD_TIMEOUT_MS)
-        except Exception:
-            problems.append(f"meshcat iframe {i}: no canvas")
-            continue
-        page.wait_for_timeout(1000)
-        first = _canvas_pixels(element)
-        flat = first.reshape(-1, 3)
-        background = np.median(flat, axis=0)
-        drawn = np.mean(np.abs(flat - background).max(axis=1) > 8)
-        if drawn < 0.01:
-            problems.append(f"meshcat iframe {i}: canvas is blank ({drawn:.2%} of pixels drawn)")
-        # Software WebGL on a busy machine may draw a four-robot scene at under 1 frame/s:
-        # the animation must show a new frame within ANIMATION_CHECKS * 0.7 s.
-        for _ in range(ANIMATION_CHECKS):
-            page.wait_for_timeout(700)
-            if np.any(np.abs(first - _canvas_pixels(element)).max(axis=2) > 8):
-                break
-        else:
-            problems.append(f"meshcat iframe {i}: animation does not advance "
-                            f"(no new frame in {ANIMATION_CHECKS * 0.7:.1f} s)")
+    scenes = page.locator(SCENES)
+    count = scenes.count()
+    for i in range(count):
+        element = scenes.nth(i)
+        if element.get_attribute("loading") != "lazy":
+            problems.append(f"3D scene {i}: iframe without loading=lazy")
+        caption = element.evaluate("f => { const c = f.closest('figure')?.querySelector('figcaption');"
+                                   " return c ? c.innerText.trim() : ''; }")
+        if not caption:
+            problems.append(f"3D scene {i}: no figure caption")
+    if count == 0:
+        return problems
+    below = [i for i in range(count) if scenes.nth(i).evaluate(
+        "f => f.getBoundingClientRect().top > 2 * window.innerHeight")]
+    if below and scenes.nth(below[-1]).evaluate("f => !f.dataset.srcdoc"):
+        problems.append(f"3D scene {below[-1]}: loaded although far below the viewport (not lazy)")
+    _hold_scenes(page, keep=0)
+    element = scenes.first
+    element.scroll_into_view_if_needed(timeout=LOAD_TIMEOUT_MS)
+    try:
+        frames = _next_frame(element, 0)
+    except Exception:
+        return problems + ["3D scene 0: never drew a frame (no data-frames ready signal)"]
+    first = _canvas_pixels(element)
+    flat = first.reshape(-1, 3)
+    drawn = np.mean(np.abs(flat - np.median(flat, axis=0)).max(axis=1) > 8)
+    if drawn < 0.01:
+        problems.append(f"3D scene 0: canvas is blank ({drawn:.2%} of pixels drawn)")
+    # the clip plays by itself: new frames at later animation times
+    time0 = float(element.get_attribute("data-time"))
+    frames = _next_frame(element, frames + 2)
+    if float(element.get_attribute("data-time")) == time0:
+        problems.append("3D scene 0: animation does not advance (new frames, same time)")
+    # drawn as the animation says: seek to the move, later in the move, and the close-up, and read
+    # the canvas the viewer draws then
+    frame = element.element_handle().content_frame()
+    info = frame.evaluate("() => { viewer.animator.pause(); return window.elastolabScene.info; }")
+    start, stop = info["move"]
+    shots = {}
+    for name, at in (("moving", start + 0.4 * (stop - start)), ("later", start + 0.7 * (stop - start)),
+                     ("close-up", (info["closeup"] or [stop, stop])[1] + 0.05)):
+        url = frame.evaluate(f"() => {{ viewer.animator.seek({at}); return viewer.capture_image(); }}")
+        png = base64.b64decode(url.split(",", 1)[1])
+        shots[name] = np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
+    if _changed(shots["moving"], shots["later"]) < 0.002:
+        problems.append("3D scene 0: the robot does not move between two times of its move")
+    if info["closeup"]:
+        zoom = frame.evaluate("() => viewer.scene_tree.find(['meshcat']).object.scale.x")
+        if abs(zoom / info["zoom"] - 1) > 1e-3:
+            problems.append(f"3D scene 0: close-up zoom {zoom:.3g}, expected {info['zoom']:.3g}")
+        if _changed(shots["later"], shots["close-up"]) < 0.2:
+            problems.append("3D scene 0: the close-up does not change the view")
     return problems
 
 
-def _save_screenshot(page, path) -> None:
+def _hold_scenes(page, keep=None) -> None:
+    """Stop every 3D scene but ``keep`` (index) from using the CPU for the rest of the test.
+
+    Each scene runs in a process of its own (a sandboxed iframe), but software WebGL can take a
+    core, and the machine has two.  Scenes not loaded yet never load (their lazy ``data-srcdoc``
+    is dropped: the screenshot shows the placeholder); loaded ones are unloaded.
+    """
+    page.evaluate(
+        """([selector, keep]) => document.querySelectorAll(selector).forEach((f, i) => {
+              if (i === keep) return;
+              delete f.dataset.srcdoc;
+              f.removeAttribute("srcdoc");
+          })""",
+        [SCENES, -1 if keep is None else keep])
+
+
+def _check_3d_layout(page) -> list[str]:
+    """On a narrow screen the scenes stack: each as wide as the column, none past the screen's edge."""
+    boxes = page.locator(SCENES).evaluate_all(
+        "fs => fs.map(f => { const r = f.getBoundingClientRect(); return [r.left, r.right, r.top, r.bottom]; })")
+    width = page.evaluate("() => document.documentElement.clientWidth")
+    problems = [f"3D scene {i} reaches past the screen ({right:.0f} > {width} px)"
+                for i, (left, right, top, bottom) in enumerate(boxes) if right > width + 0.5 or left < -0.5]
+    problems += [f"3D scenes {i} and {i + 1} side by side on a {width} px screen (not stacked)"
+                 for i in range(len(boxes) - 1) if boxes[i + 1][2] < boxes[i][3] - 0.5]
+    return problems
+
+
+def _save_screenshot(page, path) -> bytes:
     # Back to the top with nothing focused, or the sticky header and the focused "skip to main
     # content" link are drawn in the middle of the full-page image.
     page.evaluate("() => { document.activeElement && document.activeElement.blur(); window.scrollTo(0, 0); }")
-    page.wait_for_timeout(300)
-    page.screenshot(path=str(path), full_page=True)
+    page.wait_for_function("() => scrollY === 0 && new Promise((done) => requestAnimationFrame(() => done(true)))")
+    return page.screenshot(path=str(path), full_page=True)
 
 
 def _offline(context, before: int) -> list[str]:
@@ -202,9 +286,9 @@ def test_page(browser_context, base_url, screenshot_dir, page_path):
     before = len(browser_context.offline_requests)
     page, errors = _open(browser_context, base_url, page_path)
     try:
-        problems = (_wait_for_math(page) + _check_widgets(page) + _check_images(page)
-                    + _check_3d_views(page))
-        _save_screenshot(page, screenshot_dir / _screenshot_name(page_path))
+        problems = _check_3d_views(page)  # first: then it pauses the one scene it loaded
+        problems += _wait_for_math(page) + _check_widgets(page) + _check_images(page)
+        problems += _check_contrast(page, _save_screenshot(page, screenshot_dir / _screenshot_name(page_path)))
         problems += errors + _offline(browser_context, before)
     finally:
         page.close()
@@ -218,8 +302,10 @@ def test_page_phone_dark(browser_context, base_url, screenshot_dir, page_path):
     try:
         theme = page.evaluate("() => document.documentElement.dataset.theme")
         problems = [] if theme == "dark" else [f"dark theme not applied (data-theme={theme!r})"]
+        _hold_scenes(page)
+        problems += _check_3d_layout(page)
         problems += _wait_for_math(page) + _check_widgets(page) + _check_images(page)
-        _save_screenshot(page, screenshot_dir / "phone-dark" / _screenshot_name(page_path))
+        problems += _check_contrast(page, _save_screenshot(page, screenshot_dir / "phone-dark" / _screenshot_name(page_path)))
         problems += errors + _offline(browser_context, before)
     finally:
         page.close()

@@ -2,7 +2,13 @@
 
 Each scene page (:meth:`SceneRecorder.html`) goes into an ``<iframe>``,
 which keeps the viewer's globals away from the host page (require.js on
-widget pages breaks a bare MeshCat).  The figures share a wrapping flex
+widget pages breaks a bare MeshCat).  The iframe is sandboxed
+(``sandbox="allow-scripts allow-downloads"``): the scene gets an origin of
+its own, so Chromium runs it in a process of its own, and a scene that
+loads or draws (software WebGL can take a core) does not hold up the page
+or the other scenes.  Its ready signal reaches the page as a message (see
+:meth:`~.recorder.SceneRecorder.html`); the page's script copies it onto
+the iframe as ``data-frames`` and ``data-time``.  The figures share a wrapping flex
 row: two or more side by side on a desktop column, one under the other on
 a phone (each at least :data:`MIN_WIDTH` pixels wide).
 
@@ -38,11 +44,22 @@ _LAZY_SCRIPT = """<script>
 (function (block) {
   const load = (frame) => { if (frame.dataset.srcdoc) { frame.srcdoc = frame.dataset.srcdoc; delete frame.dataset.srcdoc; } };
   const frames = block.querySelectorAll("iframe[data-srcdoc]");
-  if (!("IntersectionObserver" in window)) { frames.forEach(load); return; }
-  const observer = new IntersectionObserver((entries) => entries.forEach((entry) => {
-    if (entry.isIntersecting) { load(entry.target); observer.unobserve(entry.target); }
-  }), { rootMargin: "%s" });
-  frames.forEach((frame) => observer.observe(frame));
+  const start = () => {
+    if (!("IntersectionObserver" in window)) { frames.forEach(load); return; }
+    const observer = new IntersectionObserver((entries) => entries.forEach((entry) => {
+      if (entry.isIntersecting) { load(entry.target); observer.unobserve(entry.target); }
+    }), { rootMargin: "%s" });
+    frames.forEach((frame) => observer.observe(frame));
+  };
+  window.addEventListener("message", (event) => {  // each scene's ready signal, on its iframe
+    const signal = event.data && event.data.elastolabScene;
+    if (!signal) return;
+    block.querySelectorAll("iframe").forEach((frame) => {
+      if (frame.contentWindow === event.source) { frame.dataset.frames = signal.frames; frame.dataset.time = signal.time; }
+    });
+  });
+  // after the page itself has loaded: text, figures and math first, then the 3D scenes
+  if (document.readyState === "complete") start(); else window.addEventListener("load", start);
 })(document.currentScript.parentElement);
 </script>""" % LOAD_MARGIN
 
@@ -81,7 +98,7 @@ def figures(pages: Sequence[str], captions: Sequence[str], titles: Sequence[str]
             f'<figcaption style="font-size: 0.9em; margin: 0 0 0.2em">{html.escape(text)}</figcaption>'
             f'<div style="height: {int(height)}px; resize: vertical; overflow: hidden; '
             f'background: linear-gradient(#eef1f4, #c4cad1)">'
-            f'<iframe {source} loading="lazy" title="{_attribute(title)}" '
+            f'<iframe {source} loading="lazy" sandbox="allow-scripts allow-downloads" title="{_attribute(title)}" '
             f'style="width: 100%; height: 100%; border: none; display: block"></iframe></div></figure>'
         )
     note = f'<p style="font-size: 0.9em; margin: 0.4em 0 0">{html.escape(caption)}</p>' if caption else ""

@@ -250,9 +250,12 @@ class SceneRecorder:
           length, so that every scene of a page plays in step;
         * draws only while it is on screen (an IntersectionObserver);
         * counts the frames it draws: ``window.elastolabScene`` holds
-          ``frames`` and the animation ``time`` (s) of the last one, and the
-          hosting ``<iframe>`` gets them as ``data-frames`` / ``data-time``
-          (the ready signal the browser tests wait for).
+          ``frames`` and the animation ``time`` (s) of the last one, and
+          each frame posts them to the parent window as
+          ``{elastolabScene: {frames, time}}`` (the ready signal: the host
+          page of :mod:`~elastolab.presentation.delta.layout` puts it on the
+          ``<iframe>`` as ``data-frames`` / ``data-time``, which the browser
+          tests wait for).
         """
         if viewer == "inline":
             script = "<script>" + viewer_script_path().read_text(encoding="utf-8") + "</script>"
@@ -296,7 +299,7 @@ if (typeof MeshCat !== "undefined") {{
     viewer.handle_command_bytearray(bytes);
   }}
   (function () {{
-    const animator = viewer.animator, draw = viewer.render.bind(viewer), host = window.frameElement;
+    const animator = viewer.animator, draw = viewer.render.bind(viewer);
     const state = window.elastolabScene = {{ frames: 0, time: 0, visible: true, info: {info} }};
     if (animator.duration > 0) animator.seek((Date.now() / 1000) % animator.duration);
     new IntersectionObserver((entries) => {{
@@ -308,7 +311,9 @@ if (typeof MeshCat !== "undefined") {{
       draw();
       state.frames += 1;
       state.time = animator.time;
-      if (host) {{ host.dataset.frames = state.frames; host.dataset.time = animator.time.toFixed(3); }}
+      if (window.parent !== window) {{
+        window.parent.postMessage({{ elastolabScene: {{ frames: state.frames, time: animator.time }} }}, "*");
+      }}
     }};
   }})();
 }}
