@@ -3,7 +3,10 @@
 The suite checks the book the way a reader meets it. It needs the built book
 (``make book`` writes ``_build/html``) and Debian's ``/usr/bin/chromium``; Playwright only drives
 that browser (no browser is downloaded). Every request that would leave 127.0.0.1 is recorded
-and aborted, so the pages are tested with no network whether or not the machine has one.
+and fails, so the pages are tested with no network whether or not the machine has one: Chromium
+sends everything but loopback to a proxy address where nothing listens and resolves no host
+name but localhost. (Blocking in the browser rather than routing every request through
+Playwright keeps page loads fast: a routed request waits for the Python process.)
 """
 
 from __future__ import annotations
@@ -36,6 +39,9 @@ CHROMIUM_FLAGS = [
     "--disable-background-networking",
     "--disable-component-update",
     "--disable-sync",
+    # nothing leaves the machine: all but loopback goes to a dead proxy, no other name resolves
+    "--proxy-server=http://127.0.0.1:9",
+    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLUDE 127.0.0.1",
 ]
 
 DESKTOP = {"width": 1280, "height": 900}
@@ -77,7 +83,7 @@ def base_url():
 
 @pytest.fixture(scope="session")
 def browser_context():
-    """A Chromium context with a fresh profile; requests off 127.0.0.1 are aborted."""
+    """A Chromium context with a fresh profile; requests off 127.0.0.1 are recorded (and fail)."""
     if not Path(CHROMIUM).exists():
         pytest.fail(f"{CHROMIUM} not found: install Debian's chromium (apt-get install -y chromium)")
     from playwright.sync_api import sync_playwright
@@ -94,15 +100,8 @@ def browser_context():
         # A bound on any wait, not a delay: the tests wait on explicit signals (see test_pages.py).
         context.set_default_timeout(60_000)
         context.offline_requests = []
-
-        def guard(route):
-            if is_local(route.request.url):
-                route.continue_()
-            else:
-                context.offline_requests.append(route.request.url)
-                route.abort()
-
-        context.route("**/*", guard)
+        context.on("request", lambda request: None if is_local(request.url)
+                   else context.offline_requests.append(request.url))
         yield context
         context.close()
     shutil.rmtree(profile, ignore_errors=True)

@@ -3,7 +3,7 @@
 For each page (desktop width, light theme, then phone width, dark theme):
 
 - no JavaScript error (console error or uncaught exception);
-- no request leaves the machine (the context aborts them; the test lists them);
+- no request leaves the machine (the browser cannot send them; the test lists them);
 - every image loads (``naturalWidth > 0``); every figure outside a widget has a caption; figure
   text stays readable as shown (contrast);
 - every math element is typeset by the local MathJax, without a TeX error;
@@ -25,6 +25,7 @@ from urllib.parse import urljoin
 
 import numpy as np
 from PIL import Image
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from conftest import PHONE, SITE
 
@@ -32,6 +33,7 @@ from conftest import PHONE, SITE
 # data-frames counter); this only bounds how long a wait may take before it counts as a failure
 # (software WebGL on 2 cores shared with other work draws slowly).
 LOAD_TIMEOUT_MS = 60_000
+ADVANCE_TIMEOUT_MS = 15_000  # a playing scene shows a later animation time within this
 # WCAG's minimum contrast for graphics. Measured as shown (scaled to the column, antialiased),
 # labels drawn at 6:1 in the PNG measure about 3.5:1; the transparent mid-grey style the course
 # first had measured 2.5-2.8:1 on the dark-mode image card, and fails.
@@ -215,10 +217,16 @@ def _check_3d_views(page) -> list[str]:
     if drawn < 0.01:
         problems.append(f"3D scene 0: canvas is blank ({drawn:.2%} of pixels drawn)")
     # the clip plays by itself: new frames at later animation times
-    time0 = float(element.get_attribute("data-time"))
-    frames = _next_frame(element, frames + 2)
-    if float(element.get_attribute("data-time")) == time0:
-        problems.append("3D scene 0: animation does not advance (new frames, same time)")
+    for _ in range(2):  # twice, so that a wrap to the clip's start counts as well
+        time0 = element.get_attribute("data-time")
+        try:
+            page.wait_for_function("([f, t]) => f.dataset.time !== t", arg=[element.element_handle(), time0],
+                                   polling=50, timeout=ADVANCE_TIMEOUT_MS)
+        except PlaywrightTimeout:
+            problems.append(f"3D scene 0: animation does not advance (time stays {time0} s for "
+                            f"{ADVANCE_TIMEOUT_MS / 1000:g} s)")
+            break
+    frames = int(element.get_attribute("data-frames"))
     # drawn as the animation says: seek to the move, later in the move, and the close-up, and read
     # the canvas the viewer draws then
     frame = element.element_handle().content_frame()
@@ -246,13 +254,15 @@ def _hold_scenes(page, keep=None) -> None:
 
     Each scene runs in a process of its own (a sandboxed iframe), but software WebGL can take a
     core, and the machine has two.  Scenes not loaded yet never load (their lazy ``data-srcdoc``
-    is dropped: the screenshot shows the placeholder); loaded ones are unloaded.
+    is dropped: the screenshot shows the placeholder); loaded ones are taken out of the page
+    (not navigated away: Playwright's driver trips over a cross-process frame navigating back).
     """
     page.evaluate(
         """([selector, keep]) => document.querySelectorAll(selector).forEach((f, i) => {
               if (i === keep) return;
               delete f.dataset.srcdoc;
-              f.removeAttribute("srcdoc");
+              if (f.hasAttribute("srcdoc")) f.replaceWith(Object.assign(document.createElement("div"),
+                  { className: "held-scene", style: "width: 100%; height: 100%" }));
           })""",
         [SCENES, -1 if keep is None else keep])
 
@@ -312,14 +322,17 @@ def test_page_phone_dark(browser_context, base_url, screenshot_dir, page_path):
     assert not problems, f"{page_path}:\n  " + "\n  ".join(problems)
 
 
-def test_request_to_another_host_is_aborted(browser_context, base_url):
-    """The guard itself: a request to another host is aborted and recorded."""
+def test_request_to_another_host_is_blocked(browser_context, base_url):
+    """The guard itself: requests to another host, by name or by address, are recorded and fail."""
     before = len(browser_context.offline_requests)
     page = browser_context.new_page()
     try:
         page.goto(f"{base_url}/genindex.html", wait_until="load")
-        page.evaluate("() => fetch('https://cdn.jsdelivr.net/npm/requirejs').catch(() => null)")
-        page.wait_for_timeout(200)
+        outcomes = page.evaluate(
+            "() => Promise.all(['https://cdn.jsdelivr.net/npm/requirejs', 'http://93.184.215.14/']"
+            ".map((url) => fetch(url, {mode: 'no-cors'}).then(() => 'loaded', () => 'failed')))")
     finally:
         page.close()
-    assert any("cdn.jsdelivr.net" in url for url in browser_context.offline_requests[before:])
+    assert outcomes == ["failed", "failed"]
+    recorded = browser_context.offline_requests[before:]
+    assert any("cdn.jsdelivr.net" in url for url in recorded) and any("93.184.215.14" in url for url in recorded)
