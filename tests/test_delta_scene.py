@@ -13,8 +13,9 @@ from scipy.spatial.transform import Rotation
 
 import elastolab as el
 from elastolab.presentation import style
-from elastolab.presentation.delta import (D4_1100, KEYFRAME_BUDGET, LoadDrawing, SceneView, animate_moves,
-                                          compare_moves, forward_kinematics, keyframes_needed, set_viewer, show_move)
+from elastolab.presentation.delta import (D4_1100, KEYFRAME_BUDGET, DeltaGeometry, LoadDrawing, SceneView, animate_moves,
+                                          compare_moves, forward_kinematics, keyframe_track, keyframes_needed,
+                                          robot_poses, set_viewer, show_move)
 from elastolab.presentation.delta.layout import figures
 from elastolab.presentation.delta.recorder import SceneRecorder, install_viewer, meshcat_geometry, viewer_script_path
 
@@ -411,6 +412,22 @@ def test_dqn_robot_when_the_agent_is_shipped():
         (lambda: LoadDrawing(spring_length=True), "spring_length must be a finite number > 0"),
         (lambda: LoadDrawing(segments=None), "segments must be an integer"),
         (lambda: set_viewer(None), "mode must be"),
+        (lambda: show_move(after=0.1).page("a"), r"index must be an integer in \[0, 0\]"),
+        (lambda: show_move(after=0.1).page(1), r"index must be an integer in \[0, 0\]"),
+        (lambda: show_move(after=0.1).html(viewer=3), "viewer must be"),
+        (lambda: SceneRecorder().html(legend=None), "legend must be a str"),
+        (lambda: SceneRecorder().html(info="x"), "info must be a dict or None"),
+        (lambda: keyframe_track(None, [0.0], [[0.0, 0.0, 0.0]]), "prop must be one of"),
+        (lambda: keyframe_track("position", None, [[0.0, 0.0, 0.0]]), "times must be an array of finite real"),
+        (lambda: keyframe_track("position", [0.0], "abc"), "values must be an array of finite real"),
+        (lambda: keyframe_track("quaternion", [0.0], [[0.0] * 3]), r"values must have shape \(1, 4\)"),
+        (lambda: install_viewer(None), "destination must be a folder path"),
+        (lambda: robot_poses(None, D4_1100), "tcp must be an array of real numbers"),
+        (lambda: robot_poses([0.0, 0.0, -1.0], None), "geometry must be a DeltaGeometry"),
+        (lambda: robot_poses([0.0, 0.0, -1.0], D4_1100, [0.0], None, el.TESTBED), "drawing must be a LoadDrawing"),
+        (lambda: robot_poses([0.0, 0.0, -1.0], D4_1100, "x", DRAWING, el.TESTBED), "drawn_deflection must be"),
+        (lambda: DeltaGeometry(base_radius="0.25"), "base_radius must be a finite number > 0"),
+        (lambda: DeltaGeometry(joint_min=True), "joint_min must be a finite number"),
     ],
 )
 def test_bad_arguments_name_the_parameter(call, match):
@@ -443,6 +460,7 @@ def test_page_publishes_its_ready_signal_and_facts(scene, pages):
     page = pages["solid"]
     assert "window.elastolabScene" in page and "postMessage({ elastolabScene: { frames: state.frames" in page
     assert "animator.seek((Date.now() / 1000) % animator.duration)" in page  # scenes of a page play in step
+    assert "if (state.frames === 0) inStep();" in page
     info = json.loads(re.search(r"info: (\{.*?\}) \}", page).group(1))
     assert info == json.loads(json.dumps(scene.info[0]))
     assert info["move"] == pytest.approx([LEAD, LEAD + 0.4]) and info["method"] == "solid"

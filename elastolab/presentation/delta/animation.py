@@ -241,6 +241,8 @@ class MoveScene:
 
     def page(self, index: int = 0, viewer=None) -> str:
         """The standalone page of robot ``index`` (see :meth:`SceneRecorder.html` for ``viewer``)."""
+        if not isinstance(index, int) or isinstance(index, bool) or not 0 <= index < len(self.moves):
+            raise ValueError(f"index must be an integer in [0, {len(self.moves) - 1}]; got {index!r}")
         return self.recorders[index].html(viewer=resolve_viewer(viewer), legend=self.legend(index),
                                           info=self.info[index])
 

@@ -95,7 +95,7 @@ def figures(pages: Sequence[str], captions: Sequence[str], titles: Sequence[str]
         source = f'data-srcdoc="{_attribute(page)}"' if lazy else f'srcdoc="{_attribute(page)}"'
         items.append(
             f'<figure class="elastolab-meshcat" style="flex: 1 1 {MIN_WIDTH}px; min-width: 0; margin: 0">'
-            f'<figcaption style="font-size: 0.9em; margin: 0 0 0.2em">{html.escape(text)}</figcaption>'
+            f'<figcaption style="font-size: 0.9em; margin: 0 0 0.2em; color: inherit">{html.escape(text)}</figcaption>'
             f'<div style="height: {int(height)}px; resize: vertical; overflow: hidden; '
             f'background: linear-gradient(#eef1f4, #c4cad1)">'
             f'<iframe {source} loading="lazy" sandbox="allow-scripts allow-downloads" title="{_attribute(title)}" '

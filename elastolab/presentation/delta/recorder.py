@@ -31,12 +31,15 @@ from __future__ import annotations
 import base64
 import html as html_escape
 import json
+import os
 import shutil
 import warnings
 from pathlib import Path as FilePath
 
 import numpy as np
 import umsgpack
+
+from ... import _validation as check
 
 with warnings.catch_warnings():  # meshcat imports zmq.eventloop.ioloop, deprecated since pyzmq 17
     warnings.filterwarnings("ignore", "zmq.eventloop.ioloop is deprecated", DeprecationWarning)
@@ -79,6 +82,8 @@ def install_viewer(destination) -> FilePath:
     pathlib.Path
         The copied ``main.min.js``.
     """
+    if not isinstance(destination, (str, os.PathLike)):
+        raise ValueError(f"destination must be a folder path (str or os.PathLike); got {destination!r}")
     source = viewer_script_path()
     target = FilePath(destination) / VIEWER_SUBPATH
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -100,11 +105,12 @@ def keyframe_track(prop: str, times, values) -> dict:
         Key times in clip frames (seconds times the clip's ``fps``).
     values : array_like, shape (K, 3) or (K, 4)
     """
-    times = np.asarray(times, dtype=np.float32)
-    values = np.asarray(values, dtype=np.float32)
+    check.choice("prop", prop, _TRACK_TYPES)
+    times = check.real_array("times", times).astype(np.float32)
+    values = check.real_array("values", values).astype(np.float32)
     width = 4 if prop == "quaternion" else 3
-    if prop not in _TRACK_TYPES:
-        raise ValueError(f"prop must be one of {', '.join(map(repr, _TRACK_TYPES))}; got {prop!r}")
+    if times.ndim != 1:
+        raise ValueError(f"times must have shape (K,); got {times.shape}")
     if values.shape != (times.size, width):
         raise ValueError(f"values must have shape ({times.size}, {width}); got {values.shape}")
     return {
@@ -247,7 +253,8 @@ class SceneRecorder:
         Besides replaying the commands, the page
 
         * starts its animation at the wall-clock time modulo the clip's
-          length, so that every scene of a page plays in step;
+          length (again at its first frame), so that every scene of a page
+          plays in step;
         * draws only while it is on screen (an IntersectionObserver);
         * counts the frames it draws: ``window.elastolabScene`` holds
           ``frames`` and the animation ``time`` (s) of the last one, and
@@ -257,6 +264,12 @@ class SceneRecorder:
           ``<iframe>`` as ``data-frames`` / ``data-time``, which the browser
           tests wait for).
         """
+        if not isinstance(viewer, str):
+            raise ValueError(f"viewer must be 'inline', 'shared' or a script URL; got {viewer!r}")
+        if not isinstance(legend, str):
+            raise ValueError(f"legend must be a str; got {legend!r}")
+        if not isinstance(info, (dict, type(None))):
+            raise ValueError(f"info must be a dict or None; got {info!r}")
         if viewer == "inline":
             script = "<script>" + viewer_script_path().read_text(encoding="utf-8") + "</script>"
         else:
@@ -301,13 +314,17 @@ if (typeof MeshCat !== "undefined") {{
   (function () {{
     const animator = viewer.animator, draw = viewer.render.bind(viewer);
     const state = window.elastolabScene = {{ frames: 0, time: 0, visible: true, info: {info} }};
-    if (animator.duration > 0) animator.seek((Date.now() / 1000) % animator.duration);
+    const inStep = () => {{  // the wall clock modulo the clip: every scene of a page at the same time
+      if (animator.duration > 0) {{ animator.seek((Date.now() / 1000) % animator.duration); animator.clock.getDelta(); }}
+    }};
+    inStep();
     new IntersectionObserver((entries) => {{
       state.visible = entries[entries.length - 1].isIntersecting;
       if (state.visible) viewer.set_dirty();
     }}).observe(document.getElementById("meshcat-pane"));
     viewer.render = function () {{
       if (!state.visible) return;  // off screen: keep the frame owed, draw it when seen again
+      if (state.frames === 0) inStep();  // setting up took a while: step in again at the first frame
       draw();
       state.frames += 1;
       state.time = animator.time;
