@@ -78,6 +78,7 @@ def test_book_shows_a_note_instead_of_dead_sliders(book):
         ({"load": None}, "load must be an ElasticLoad"),
         ({"methods": None}, "methods must be a non-empty"),
         ({"view": "close"}, "view must be a SceneView"),
+        ({"slow_motion": 2}, "slow_motion: drawing options go into view"),
     ],
 )
 def test_out_of_range_or_bad_start_values_are_refused(kwargs, match):

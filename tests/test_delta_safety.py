@@ -142,7 +142,7 @@ def test_scenes_and_explorer_need_no_server(server_forbidden):
 
 CHAPTER_LIKE_CELLS = [
     "import os\nfrom elastolab.presentation import delta",
-    "scene = delta.show_move('solid', slow_motion=2.0)\nassert scene.moves[0].residual > 10\nscene",
+    "scene = delta.show_move('solid', view=delta.SceneView(slow_motion=2.0))\nassert scene.moves[0].residual > 10\nscene",
     "delta.compare_moves(['solid', 'fbc', 'fbc_damping'], after=0.5)",
     "explorer = delta.live_explorer(after=0.3)\nexplorer.set(mass=0.5)\nexplorer",
     "print(os.getpid())",

@@ -407,6 +407,9 @@ def test_dqn_robot_when_the_agent_is_shipped():
         (lambda: SceneView(drawing="steel"), "drawing must be a LoadDrawing"),
         (lambda: show_move(None), "method must be one of"),
         (lambda: show_move(3), "method must be one of"),
+        (lambda: show_move("solid", slow_motion=4), r"slow_motion: drawing options go into view, e.g. "
+                                                    r"view=SceneView\(slow_motion=4\)"),
+        (lambda: compare_moves(camera="load"), "camera: drawing options go into view"),
         (lambda: compare_moves(True), "methods must be a non-empty"),
         (lambda: compare_moves("solid"), "methods must be a non-empty"),
         (lambda: LoadDrawing(spring_length=True), "spring_length must be a finite number > 0"),

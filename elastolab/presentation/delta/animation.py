@@ -502,6 +502,15 @@ def _notes(load, distance, duration, after, view, design_load, left_out, tour) -
     return sentences
 
 
+def _checked_options(options: dict) -> dict:
+    """``options`` for :func:`animate_moves`; a drawing option given loose points to ``view``."""
+    loose = [name for name in options if name in SceneView.__dataclass_fields__]
+    if loose:
+        given = ", ".join(f"{name}={options[name]!r}" for name in loose)
+        raise ValueError(f"{', '.join(loose)}: drawing options go into view, e.g. view=SceneView({given})")
+    return options
+
+
 def show_move(method: str = "solid", **options) -> MoveScene:
     """One robot doing the paper's move with ``method``; options as :func:`animate_moves`.
 
@@ -513,7 +522,7 @@ def show_move(method: str = "solid", **options) -> MoveScene:
     """
     if not isinstance(method, str):
         raise ValueError(f"method must be one of {', '.join(map(repr, METHODS))}; got {method!r}")
-    return animate_moves((method,), **options)
+    return animate_moves((method,), **_checked_options(options))
 
 
 def compare_moves(methods: Sequence[str] | None = None, **options) -> MoveScene:
@@ -530,5 +539,5 @@ def compare_moves(methods: Sequence[str] | None = None, **options) -> MoveScene:
     [12.942, 0.125]
     """
     if methods is None:
-        return animate_moves(tuple(METHODS), skip_unavailable=True, **options)
-    return animate_moves(methods, **options)
+        return animate_moves(tuple(METHODS), skip_unavailable=True, **_checked_options(options))
+    return animate_moves(methods, **_checked_options(options))

@@ -20,7 +20,7 @@ from typing import Sequence
 
 from ...model.load import TESTBED, ElasticLoad
 from ..widgets import CONTROLS
-from .animation import MoveScene, animate_moves, resolve_viewer
+from .animation import MoveScene, _checked_options, animate_moves, resolve_viewer
 
 __all__ = ["LiveExplorer", "live_explorer", "LIVE_CONTROLS"]
 
@@ -167,7 +167,7 @@ def live_explorer(methods: Sequence[str] = ("solid", "fbc_damping"), load: Elast
               "duration": duration}
     names = {"mass": "load.mass", "design_mass": "design_mass", "duration": "duration"}  # as the caller typed
     values = {name: CONTROLS[name].checked(names[name], value) for name, value in values.items()}
-    explorer = LiveExplorer(methods, load, values, scene_options)
+    explorer = LiveExplorer(methods, load, values, _checked_options(scene_options))
     if explorer.scene is None:  # the start values must draw
         raise ValueError(explorer.message)
     return explorer
