@@ -65,6 +65,14 @@ def pytest_generate_tests(metafunc):
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    """Serves the built site; the site does not change during a run, so the browser may keep
+    what it fetched instead of asking again on every page (each question is a round trip to a
+    Python thread)."""
+
+    def end_headers(self):
+        self.send_header("Cache-Control", "max-age=3600")
+        super().end_headers()
+
     def log_message(self, format, *args):  # noqa: A002 - the base class's name
         pass
 
