@@ -56,7 +56,7 @@ def test_book_shows_a_note_instead_of_dead_sliders(book):
     bundle = explorer._repr_mimebundle_()
     assert set(bundle) == {"text/html", "text/plain"}
     assert "needs a running kernel" in bundle["text/html"] and "<input" not in bundle["text/html"]
-    assert "plant mass m 0.05-1 kg" in bundle["text/html"] and "motion time T 0.2-2 s" in bundle["text/html"]
+    assert "plant mass m 0.05–1 kg" in bundle["text/html"] and "motion time T 0.2–2 s" in bundle["text/html"]
     assert explorer._sliders is None  # no widget made, so no widget state saved in the page
     try:
         set_viewer("inline")  # e.g. VS Code, which may not set JPY_SESSION_NAME

@@ -153,9 +153,12 @@ def _check_images(page) -> list[str]:
 
 def _check_contrast(page, screenshot: bytes) -> list[str]:
     """Figure text stays readable as shown: each figure cut from the page's full screenshot."""
+    figures = page.evaluate(_BOXES)
+    if not figures:
+        return []
     shot = Image.open(io.BytesIO(screenshot)).convert("RGB")
     problems = []
-    for figure in page.evaluate(_BOXES):
+    for figure in figures:
         x, y, w, h = figure["box"]
         contrast = _ink_contrast(shot.crop((round(x), round(y), round(x + w), round(y + h))))
         if contrast < MIN_CONTRAST:

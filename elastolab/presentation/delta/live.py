@@ -103,7 +103,7 @@ class LiveExplorer:
 
     def static_note(self) -> str:
         """HTML shown instead of dead sliders where no kernel runs (the built book)."""
-        ranges = ", ".join(f"{CONTROLS[n].label} {CONTROLS[n].low:g}-{CONTROLS[n].high:g} {CONTROLS[n].unit}"
+        ranges = ", ".join(f"{CONTROLS[n].label} {CONTROLS[n].low:g}–{CONTROLS[n].high:g} {CONTROLS[n].unit}"
                            for n in LIVE_CONTROLS)
         return (
             '<div class="elastolab-live-note" style="border-left: 4px solid #0072b2; padding: 0.4em 0.8em; '
