@@ -413,7 +413,6 @@ def animate_moves(
     reference = rest_to_rest(distance, duration)
     geometry, drawing, scale = view.geometry, view.drawing, view.deflection_scale
     start, direction = _tcp_path(geometry, distance)
-    end = duration + after
     robot_times, spring_times = _key_times(load, view.lead, duration, after)
     arrived = spring_times >= duration
 
@@ -440,51 +439,68 @@ def animate_moves(
     context, close, camera_distance, zoom = _framing(view, load, end_tcp, swing)
     flight = min(_FLIGHT, after)
     tour = view.camera == "robot_then_load" and flight > 0.0
-    fps = 1.0 / view.slow_motion
-    info = {"clip": span * view.slow_motion, "move": [view.lead * view.slow_motion, (view.lead + duration) * view.slow_motion],
-            "closeup": [(view.lead + duration) * view.slow_motion, (view.lead + duration + flight) * view.slow_motion]
-            if tour else None, "zoom": zoom if view.camera != "robot" else 1.0}
-
-    recorders = []
-    for move, pose in zip(moves, poses):
-        recorder = SceneRecorder()
-        robot = recorder["robot"]
-        add_robot(robot, geometry, drawing, load, mass_color=move.color)
-        pose_robot(robot, pose, frame=0)
-        clips = {}
-        for path, values in pose.nodes.items():
-            times = spring_times if path.startswith("platform/tool/") else robot_times
-            tracks = [keyframe_track(prop, times + view.lead, values[prop])
-                      for prop in ("position", "quaternion", "scale")
-                      if prop in values and np.ptp(values[prop], axis=0).max() > 0.0]
-            if tracks:  # constant properties keep the pose set above
-                clips[f"robot/{path}"] = tracks
-        if after > 0:
-            progress = (spring_times[arrived] - duration) / after
-            points = trace_points(scale * move.deflection[arrived], progress, drawing, load, view.trace_length)
-            robot["trace"].set_transform(np.block([[np.eye(3), end_tcp[:, None]], [np.zeros((1, 3)), 1.0]]))
-            add_trace(robot["trace"], points, move.color)
-            hidden, shown = [1e-3] * 3, [1.0] * 3
-            clips["robot/trace"] = [keyframe_track(
-                "scale", np.array([0.0, duration - 1e-3, duration, end]) + view.lead,
-                [hidden, hidden, shown, shown])]
-        position = camera_distance * _VIEW
-        if view.camera == "load":
-            set_camera(recorder, target=close, position=position, zoom=zoom)
-        else:
-            set_camera(recorder, target=context, position=position)
-        if tour:
-            key_times, root_position, root_scale = _root_track(robot_times, context, close, zoom, duration, flight)
-            clips["/meshcat"] = [keyframe_track("position", key_times + view.lead, root_position),
-                                 keyframe_track("scale", key_times + view.lead, root_scale)]
-        set_background(recorder)
-        recorder.set_animation(clips, fps=fps, play=True, repetitions=_LOOPS)
-        recorders.append(recorder)
+    camera = _Camera(context, close, camera_distance * _VIEW, zoom, flight if tour else 0.0)
+    slow = view.slow_motion
+    info = {"clip": span * slow, "move": [view.lead * slow, (view.lead + duration) * slow],
+            "closeup": [(view.lead + duration) * slow, (view.lead + duration + flight) * slow] if tour else None,
+            "zoom": zoom if view.camera != "robot" else 1.0}
+    recorders = [_record(move, pose, view, load, robot_times, end_tcp, camera) for move, pose in zip(moves, poses)]
     notes = _notes(load, distance, duration, after, view, design_load, left_out, tour)
     return MoveScene(moves, recorders, view, notes, left_out, [dict(info, method=m.method) for m in moves])
 
 
-def _notes(load, distance, duration, after, view, design_load, left_out, tour) -> str:
+@dataclass(frozen=True)
+class _Camera:
+    """Where the camera looks (world, m): the robot, the close-up of the load, and the flight between."""
+
+    context: np.ndarray
+    close: np.ndarray
+    position: np.ndarray
+    zoom: float
+    flight: float  # s of clip time from arrival to the close-up; 0: no flight
+
+
+def _record(move: Move, pose, view: SceneView, load: ElasticLoad, robot_times, end_tcp, camera: _Camera):
+    """The scene of one robot: parts, keyframes of the arms and the spring, the trace, the camera."""
+    recorder = SceneRecorder()
+    robot = recorder["robot"]
+    add_robot(robot, view.geometry, view.drawing, load, mass_color=move.color)
+    pose_robot(robot, pose, frame=0)
+    duration = move.tcp_profile.duration
+    end = move.spring_times[-1]
+    clips = {}
+    for path, values in pose.nodes.items():
+        times = move.spring_times if path.startswith("platform/tool/") else robot_times
+        tracks = [keyframe_track(prop, times + view.lead, values[prop])
+                  for prop in ("position", "quaternion", "scale")
+                  if prop in values and np.ptp(values[prop], axis=0).max() > 0.0]
+        if tracks:  # constant properties keep the pose set above
+            clips[f"robot/{path}"] = tracks
+    if end > duration:  # the trace of the time after arrival, shown from arrival on
+        arrived = move.spring_times >= duration
+        progress = (move.spring_times[arrived] - duration) / (end - duration)
+        points = trace_points(view.deflection_scale * move.deflection[arrived], progress, view.drawing, load,
+                              view.trace_length)
+        robot["trace"].set_transform(np.block([[np.eye(3), end_tcp[:, None]], [np.zeros((1, 3)), 1.0]]))
+        add_trace(robot["trace"], points, move.color)
+        hidden, shown = [1e-3] * 3, [1.0] * 3
+        clips["robot/trace"] = [keyframe_track("scale", np.array([0.0, 0.999 * duration, duration, end]) + view.lead,
+                                               [hidden, hidden, shown, shown])]
+    if view.camera == "load":
+        set_camera(recorder, target=camera.close, position=camera.position, zoom=camera.zoom)
+    else:
+        set_camera(recorder, target=camera.context, position=camera.position)
+    if camera.flight > 0.0:
+        key_times, root_position, root_scale = _root_track(robot_times, camera.context, camera.close, camera.zoom,
+                                                           duration, camera.flight)
+        clips["/meshcat"] = [keyframe_track("position", key_times + view.lead, root_position),
+                             keyframe_track("scale", key_times + view.lead, root_scale)]
+    set_background(recorder)
+    recorder.set_animation(clips, fps=1.0 / view.slow_motion, play=True, repetitions=_LOOPS)
+    return recorder
+
+
+def _notes(load, distance, duration, after, view, design_load, left_out, tour) -> list:
     speed = "real time" if view.slow_motion == 1.0 else f"slowed down {view.slow_motion:g}x"
     mismatch = "" if design_load == load else f" (the designs assume {design_load.mass * 1e3:.0f} g)"
     sentences = [
