@@ -108,7 +108,9 @@ def browser_context():
         # A bound on any wait, not a delay: the tests wait on explicit signals (see test_pages.py).
         context.set_default_timeout(60_000)
         context.offline_requests = []
-        context.on("request", lambda request: None if is_local(request.url)
+        # Such a request can only fail (see CHROMIUM_FLAGS): listening to failures alone keeps the
+        # many local requests from each costing a message to this process.
+        context.on("requestfailed", lambda request: None if is_local(request.url)
                    else context.offline_requests.append(request.url))
         yield context
         context.close()
@@ -125,10 +127,15 @@ def is_local(url: str) -> bool:
     return parts.scheme in {"http", "https", "ws", "wss"} and parts.hostname in {"127.0.0.1", "localhost"}
 
 
+def pytest_configure(config):
+    """Empty ``_build/screenshots`` once a run: in the only process, or in pytest-xdist's
+    controller when the suite runs in parallel (``-n 2``), never in its workers."""
+    if not hasattr(config, "workerinput"):
+        shutil.rmtree(SCREENSHOTS, ignore_errors=True)
+
+
 @pytest.fixture(scope="session")
 def screenshot_dir():
     """``_build/screenshots`` (emptied at the start of a run): one PNG per page and view."""
-    if SCREENSHOTS.exists():
-        shutil.rmtree(SCREENSHOTS)
-    (SCREENSHOTS / "phone-dark").mkdir(parents=True)
+    (SCREENSHOTS / "phone-dark").mkdir(parents=True, exist_ok=True)
     return SCREENSHOTS

@@ -48,9 +48,11 @@ def _open(context, base_url, page_path, viewport=None, color_scheme="light"):
     """Open a page, collecting JavaScript errors, and wait until it is idle."""
     page = context.new_page()
     errors = []
-    page.on("console", lambda m: errors.append(f"console: {m.text}") if m.type == "error" else None)
+    # A resource that answers with an HTTP error is logged as a console error ("Failed to load
+    # resource: ... 404") with its address as the location: no listener on every response needed.
+    page.on("console", lambda m: errors.append(f"console: {m.text} ({m.location.get('url', '')})")
+            if m.type == "error" else None)
     page.on("pageerror", lambda e: errors.append(f"exception: {e}"))
-    page.on("response", lambda r: errors.append(f"HTTP {r.status}: {r.url}") if r.status >= 400 else None)
     if viewport:
         page.set_viewport_size(viewport)
     page.emulate_media(color_scheme=color_scheme)
