@@ -3,7 +3,10 @@
 The suite checks the book the way a reader meets it. It needs the built book
 (``make book`` writes ``_build/html``) and Debian's ``/usr/bin/chromium``; Playwright only drives
 that browser (no browser is downloaded). Every request that would leave 127.0.0.1 is recorded
-and aborted, so the pages are tested with no network whether or not the machine has one.
+and fails, so the pages are tested with no network whether or not the machine has one: Chromium
+sends everything but loopback to a proxy address where nothing listens and resolves no host
+name but localhost. (Blocking in the browser rather than routing every request through
+Playwright keeps page loads fast: a routed request waits for the Python process.)
 """
 
 from __future__ import annotations
@@ -36,6 +39,9 @@ CHROMIUM_FLAGS = [
     "--disable-background-networking",
     "--disable-component-update",
     "--disable-sync",
+    # nothing leaves the machine: all but loopback goes to a dead proxy, no other name resolves
+    "--proxy-server=http://127.0.0.1:9",
+    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLUDE 127.0.0.1",
 ]
 
 DESKTOP = {"width": 1280, "height": 900}
@@ -59,6 +65,14 @@ def pytest_generate_tests(metafunc):
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    """Serves the built site; the site does not change during a run, so the browser may keep
+    what it fetched instead of asking again on every page (each question is a round trip to a
+    Python thread)."""
+
+    def end_headers(self):
+        self.send_header("Cache-Control", "max-age=3600")
+        super().end_headers()
+
     def log_message(self, format, *args):  # noqa: A002 - the base class's name
         pass
 
@@ -77,7 +91,7 @@ def base_url():
 
 @pytest.fixture(scope="session")
 def browser_context():
-    """A Chromium context with a fresh profile; requests off 127.0.0.1 are aborted."""
+    """A Chromium context with a fresh profile; requests off 127.0.0.1 are recorded (and fail)."""
     if not Path(CHROMIUM).exists():
         pytest.fail(f"{CHROMIUM} not found: install Debian's chromium (apt-get install -y chromium)")
     from playwright.sync_api import sync_playwright
@@ -91,18 +105,13 @@ def browser_context():
             args=CHROMIUM_FLAGS,
             viewport=DESKTOP,
         )
-        # Element queries on pages with animated software-WebGL scenes can wait long (2 cores).
-        context.set_default_timeout(120_000)
+        # A bound on any wait, not a delay: the tests wait on explicit signals (see test_pages.py).
+        context.set_default_timeout(60_000)
         context.offline_requests = []
-
-        def guard(route):
-            if is_local(route.request.url):
-                route.continue_()
-            else:
-                context.offline_requests.append(route.request.url)
-                route.abort()
-
-        context.route("**/*", guard)
+        # Such a request can only fail (see CHROMIUM_FLAGS): listening to failures alone keeps the
+        # many local requests from each costing a message to this process.
+        context.on("requestfailed", lambda request: None if is_local(request.url)
+                   else context.offline_requests.append(request.url))
         yield context
         context.close()
     shutil.rmtree(profile, ignore_errors=True)
@@ -118,10 +127,15 @@ def is_local(url: str) -> bool:
     return parts.scheme in {"http", "https", "ws", "wss"} and parts.hostname in {"127.0.0.1", "localhost"}
 
 
+def pytest_configure(config):
+    """Empty ``_build/screenshots`` once a run: in the only process, or in pytest-xdist's
+    controller when the suite runs in parallel (``-n 2``), never in its workers."""
+    if not hasattr(config, "workerinput"):
+        shutil.rmtree(SCREENSHOTS, ignore_errors=True)
+
+
 @pytest.fixture(scope="session")
 def screenshot_dir():
     """``_build/screenshots`` (emptied at the start of a run): one PNG per page and view."""
-    if SCREENSHOTS.exists():
-        shutil.rmtree(SCREENSHOTS)
-    (SCREENSHOTS / "phone-dark").mkdir(parents=True)
+    (SCREENSHOTS / "phone-dark").mkdir(parents=True, exist_ok=True)
     return SCREENSHOTS

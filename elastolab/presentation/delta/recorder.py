@@ -31,12 +31,15 @@ from __future__ import annotations
 import base64
 import html as html_escape
 import json
+import os
 import shutil
 import warnings
 from pathlib import Path as FilePath
 
 import numpy as np
 import umsgpack
+
+from ... import _validation as check
 
 with warnings.catch_warnings():  # meshcat imports zmq.eventloop.ioloop, deprecated since pyzmq 17
     warnings.filterwarnings("ignore", "zmq.eventloop.ioloop is deprecated", DeprecationWarning)
@@ -50,7 +53,6 @@ __all__ = [
     "keyframe_track",
     "install_viewer",
     "viewer_script_path",
-    "iframe",
     "VIEWER_SUBPATH",
     "meshcat_geometry",
 ]
@@ -80,6 +82,8 @@ def install_viewer(destination) -> FilePath:
     pathlib.Path
         The copied ``main.min.js``.
     """
+    if not isinstance(destination, (str, os.PathLike)):
+        raise ValueError(f"destination must be a folder path (str or os.PathLike); got {destination!r}")
     source = viewer_script_path()
     target = FilePath(destination) / VIEWER_SUBPATH
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -101,11 +105,12 @@ def keyframe_track(prop: str, times, values) -> dict:
         Key times in clip frames (seconds times the clip's ``fps``).
     values : array_like, shape (K, 3) or (K, 4)
     """
-    times = np.asarray(times, dtype=np.float32)
-    values = np.asarray(values, dtype=np.float32)
+    check.choice("prop", prop, _TRACK_TYPES)
+    times = check.real_array("times", times).astype(np.float32)
+    values = check.real_array("values", values).astype(np.float32)
     width = 4 if prop == "quaternion" else 3
-    if prop not in _TRACK_TYPES:
-        raise ValueError(f"prop must be one of {', '.join(map(repr, _TRACK_TYPES))}; got {prop!r}")
+    if times.ndim != 1:
+        raise ValueError(f"times must have shape (K,); got {times.shape}")
     if values.shape != (times.size, width):
         raise ValueError(f"values must have shape ({times.size}, {width}); got {values.shape}")
     return {
@@ -226,7 +231,7 @@ class SceneRecorder:
             out.append(self._tree.animation)
         return out
 
-    def html(self, viewer: str = "shared", overlay: str = "") -> str:
+    def html(self, viewer: str = "shared", legend: str = "", info: dict | None = None) -> str:
         """The scene as a standalone page, like ``Visualizer.static_html()``.
 
         Parameters
@@ -236,37 +241,66 @@ class SceneRecorder:
             anywhere); ``"shared"`` references ``../meshcat/main.min.js``, the
             book's one copy relative to a chapter page; any other string is
             used as the script URL.
-        overlay : str
-            Plain text shown over the scene's top-left corner (e.g. the
-            deflection scale); lines split at newlines.
+        legend : str
+            Plain text (lines split at newlines) in a collapsed "About this
+            scene" box over the scene's bottom-left corner.
+        info : dict, optional
+            JSON-able facts about the scene, published to scripts and tests
+            as ``window.elastolabScene.info``.
+
+        Notes
+        -----
+        Besides replaying the commands, the page
+
+        * starts its animation at the wall-clock time modulo the clip's
+          length (again at its first frame), so that every scene of a page
+          plays in step;
+        * draws only while it is on screen (an IntersectionObserver);
+        * counts the frames it draws: ``window.elastolabScene`` holds
+          ``frames`` and the animation ``time`` (s) of the last one, and
+          each frame posts them to the parent window as
+          ``{elastolabScene: {frames, time}}`` (the ready signal: the host
+          page of :mod:`~elastolab.presentation.delta.layout` puts it on the
+          ``<iframe>`` as ``data-frames`` / ``data-time``, which the browser
+          tests wait for).
         """
+        if not isinstance(viewer, str):
+            raise ValueError(f"viewer must be 'inline', 'shared' or a script URL; got {viewer!r}")
+        if not isinstance(legend, str):
+            raise ValueError(f"legend must be a str; got {legend!r}")
+        if not isinstance(info, (dict, type(None))):
+            raise ValueError(f"info must be a dict or None; got {info!r}")
         if viewer == "inline":
             script = "<script>" + viewer_script_path().read_text(encoding="utf-8") + "</script>"
         else:
             url = "../" + VIEWER_SUBPATH if viewer == "shared" else viewer
             script = f'<script src="{html_escape.escape(url)}" onerror="viewerMissing(this.src)"></script>'
         payload = json.dumps([base64.b64encode(c).decode("ascii") for c in self.commands()])
-        lines = "<br>".join(html_escape.escape(line) for line in overlay.splitlines())
-        note = f'<div id="overlay">{lines}</div>' if lines else ""
-        return _PAGE.format(script=script, commands=payload, overlay=note)
+        lines = "<br>".join(html_escape.escape(line) for line in legend.splitlines())
+        note = (f'<details id="legend"><summary>About this scene</summary><p>{lines}</p></details>'
+                if lines else "")
+        return _PAGE.format(script=script, commands=payload, legend=note,
+                            info=json.dumps(info or {}).replace("</", "<\\/"))
 
 
 _PAGE = """<!DOCTYPE html>
-<html>
-<head><meta charset="utf-8"><title>MeshCat</title>
+<html lang="en">
+<head><meta charset="utf-8"><title>3D scene</title>
 <style>
 body {{ margin: 0; }}
 #meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
-#overlay {{ position: absolute; left: 8px; top: 6px; font: 13px/1.35 sans-serif; color: #fff;
-  background: rgba(0, 0, 0, 0.45); padding: 4px 8px; border-radius: 4px; pointer-events: none; }}
+#legend {{ position: absolute; left: 6px; bottom: 6px; max-width: calc(100% - 24px); font: 13px/1.35 sans-serif;
+  color: #fff; background: rgba(0, 0, 0, 0.6); padding: 3px 8px; border-radius: 4px; }}
+#legend summary {{ cursor: pointer; }}
+#legend p {{ margin: 4px 0 2px; }}
 </style></head>
 <body>
-<div id="meshcat-pane"></div>{overlay}
+<div id="meshcat-pane"></div>{legend}
 <script>
 function viewerMissing(src) {{
   document.getElementById("meshcat-pane").innerHTML = "<p style='font:14px sans-serif;padding:7em 1em 1em'>" +
     "The meshcat viewer was not found at " + src + ". In the book it is copied there at build time; " +
-    "in Jupyter call <code>elastolab.delta.set_viewer('inline')</code> and run the cell again.</p>";
+    "in Jupyter call <code>elastolab.presentation.delta.set_viewer('inline')</code> and run the cell again.</p>";
 }}
 </script>
 {script}
@@ -277,19 +311,30 @@ if (typeof MeshCat !== "undefined") {{
     const bytes = Uint8Array.from(atob(text), (c) => c.charCodeAt(0));
     viewer.handle_command_bytearray(bytes);
   }}
+  (function () {{
+    const animator = viewer.animator, draw = viewer.render.bind(viewer);
+    const state = window.elastolabScene = {{ frames: 0, time: 0, visible: true, info: {info} }};
+    const inStep = () => {{  // the wall clock modulo the clip: every scene of a page at the same time
+      if (animator.duration > 0) {{ animator.seek((Date.now() / 1000) % animator.duration); animator.clock.getDelta(); }}
+    }};
+    inStep();
+    new IntersectionObserver((entries) => {{
+      state.visible = entries[entries.length - 1].isIntersecting;
+      if (state.visible) viewer.set_dirty();
+    }}).observe(document.getElementById("meshcat-pane"));
+    viewer.render = function () {{
+      if (!state.visible) return;  // off screen: keep the frame owed, draw it when seen again
+      if (state.frames === 0) inStep();  // setting up took a while: step in again at the first frame
+      draw();
+      state.frames += 1;
+      state.time = animator.time;
+      if (window.parent !== window) {{
+        window.parent.postMessage({{ elastolabScene: {{ frames: state.frames, time: animator.time }} }}, "*");
+      }}
+    }};
+  }})();
 }}
 </script>
 </body>
 </html>
 """
-
-
-def iframe(page: str, height: int = 480) -> str:
-    """HTML of an ``<iframe srcdoc=...>`` holding ``page``: keeps the viewer's globals
-    away from the host page (require.js on widget pages breaks a bare MeshCat)."""
-    escaped = page.replace("&", "&amp;").replace('"', "&quot;")
-    return (
-        f'<div class="elastolab-meshcat" style="height: {int(height)}px; width: 100%; resize: vertical; '
-        f'overflow: hidden"><iframe srcdoc="{escaped}" style="width: 100%; height: 100%; border: none" '
-        f'title="3D scene (meshcat)"></iframe></div>'
-    )
