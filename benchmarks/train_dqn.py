@@ -1,30 +1,37 @@
-"""Benchmark: elastolab's Double DQN against Stable-Baselines3's DQN, and the course's goal.
+"""Benchmark: the Double DQN agents against their targets, Table 1, SB3 and the buffer ablation.
 
-Run: ``.venv/bin/python benchmarks/train_dqn.py [--goal] [--table1] [--sb3] [--sb3-recipe]
-[--ablation] [--seeds N]`` (no flag: the first three).
+Run: ``.venv/bin/python benchmarks/train_dqn.py MODE [--seeds N] [--smoke]``, MODE one of
 
-* ``--goal``: the RECIPE configuration on seeds 0..4, each seed trained alone,
-  timed alone; prints the delivered agent's smoothed reduction (re-evaluated),
-  the wall time to the first validation >= 90 %, the median smoothed reduction
-  of the validations in the last third of training, and whether the goal is met
-  (>= 90 % after smoothing on >= 4 of 5 seeds, each <= 60 s, median of the
-  last third >= 80 %).
-* ``--table1``: the paper's Table 1 settings, same figures.
-* ``--sb3``: Stable-Baselines3's DQN on the same Gymnasium environment with
-  the same settings and environment-step budget as ``--table1``.  Note: SB3's
-  DQN uses the *vanilla* target of eq. (5) (max of the target network), not
-  the Double DQN target of eq. (6).  Its greedy policy is validated every 10
-  episodes exactly as elastolab's (smoothed reduction); prints the same
-  figures and the wall-time ratio SB3 / elastolab for the same steps.
-* ``--sb3-recipe``: Stable-Baselines3's DQN with the RECIPE settings it can
-  express (see :func:`run_sb3`), to tell the settings from the rest of the recipe.
-* ``--ablation``: the RECIPE with Table 1's replay buffer (1e6 transitions)
-  against its own (5,000), seeds trained together as one batched network;
-  prints the median of the last third per seed and writes
-  ``elastolab/data/dqn/buffer_ablation.json`` (chapter 3 plots it).
+* ``--goal``: both methods (``dqn``, ``dqn_markov``) on seeds 0..4, each seed
+  trained alone and timed alone (wall time of :func:`train`, torch already
+  imported); the delivered agent is evaluated on the reported cases -- the
+  training case, every motion time of the fine grid, the paper's masses -- on
+  the ideal plant and on the virtual testbed (median of ``--runs`` runs), and
+  compared with its target (:data:`elastolab.evaluation.generalisation.TARGETS`).  Prints a
+  table per method and the medians over seeds.
+* ``--table1``: the paper's Table 1 settings (delivered: the last network),
+  seeds 0..2; writes ``elastolab/data/dqn/table1_log.json`` (learning curve
+  of every seed, the final raw and smoothed corrections, how bang-bang they
+  are) for chapter 3.
+* ``--sb3-recipe``: Stable-Baselines3's DQN with the ``dqn`` settings it can
+  express, on the same Gymnasium environment (same random starts), side by
+  side with elastolab's run on the same seeds; both validated every 10
+  episodes on the same held-out cases.  Prints the wall time each needs to
+  reach the same validation score and the ratio.  SB3 2.9.2 uses the vanilla
+  target of eq. (5), not Double DQN's eq. (6).
+* ``--ablation``: ``dqn_markov`` (or ``--method dqn``) with Table 1's replay
+  buffer (1e6) against the recipe's (5,000), seeds trained together as one
+  batched network; writes ``elastolab/data/<method>/buffer_ablation.json``.
+* ``--threads``: one gradient step with torch on 1 and on 2 threads.
+* ``--sweep``: the shipped agents, FBC, FBC damping, the linear feedback and
+  solid over every reported motion time and mass, on the ideal plant and on
+  the virtual testbed (median of ``--runs`` runs); writes
+  ``elastolab/data/dqn/generalisation_{ideal,testbed}.json`` for the chapters
+  and prints each agent against its target.
 
-Wall times depend on what else runs: the load average is printed; the
-targets are for 2 cores.
+``--smoke`` runs the chosen modes for a few seconds (a handful of episodes,
+one seed, files written to a temporary directory): what CI runs.  Wall times
+depend on what else runs: the load average is printed before and after.
 """
 
 from __future__ import annotations
@@ -32,85 +39,148 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
-from elastolab.designs.dqn.ablation import ABLATION_FILE, last_third_median, run_buffer_ablation
-from elastolab.designs.dqn.training import RECIPE, TABLE1, evaluate, score_corrections, train
-from elastolab.model.trajectory import rest_to_rest
+from elastolab.designs.dqn.agent import DATA, Agent
+from elastolab.designs.dqn.config import CONFIGS, DQN, DQN_MARKOV, TABLE1
+from elastolab.evaluation.generalisation import PLANT_MASSES, SWEEP_METHODS, check_target, generalisation_sweep
+from elastolab.designs.dqn.validation import FINE_TIMES, Validator, validation_cases
+from elastolab.evaluation.testbed import VIRTUAL_TESTBED
 
-GOAL_REDUCTION, GOAL_SEEDS, GOAL_SECONDS, GOAL_MEDIAN = 0.90, 4, 60.0, 0.80
-
-
-def summarise(log, wall_time, delivered_reduction):
-    """Figures of one run from its validation log (lists of dicts with per-seed entries)."""
-    reductions = np.array([entry["smoothed_reduction"] for entry in log])
-    times = np.array([entry["wall_time"] for entry in log])
-    hit = np.flatnonzero(reductions >= GOAL_REDUCTION)
-    return {"wall_time": wall_time, "time_to_90": times[hit[0]] if hit.size else None,
-            "final": reductions[-1], "best": reductions.max(), "delivered": delivered_reduction,
-            "median_last_third": float(last_third_median(reductions))}
+GOAL_SECONDS = 60.0
 
 
-def print_row(label, figures):
-    t90 = figures["time_to_90"]
-    t90 = f"{t90:6.1f} s" if t90 is not None else "not reached"
-    print(f"{label:>10} | {figures['wall_time']:6.1f} s | {t90:>11} | {100 * figures['final']:6.1f} % "
-          f"| {100 * figures['best']:6.1f} % | {100 * figures['delivered']:6.1f} % "
-          f"| {100 * figures['median_last_third']:6.1f} %")
+def load_average() -> str:
+    return f"{os.getloadavg()[0]:.2f} (1 min), {os.getloadavg()[1]:.2f} (5 min)"
 
 
-HEADER = ("      seed |   wall   | time to 90% |  final  |  best   | deliv.  | median last third\n"
-          + "-" * 88)
+def trained_agent(config, seed, progress=False):
+    from elastolab.designs.dqn.training import train
+
+    result = train(config, seeds=[seed], progress=progress)
+    weights = {k: v[:1] for k, v in result.weights.items()}
+    return Agent(weights, config, seed, {}), result
 
 
-def run_elastolab(config, seeds):
-    rows = []
-    for seed in seeds:
-        result = train(config, seeds=[seed], progress=False)
-        log = [{k: (v[0] if isinstance(v, list) else v) for k, v in e.items()} for e in result.log]
-        delivered = float(evaluate(result.network)["smoothed_reduction"][0])  # re-evaluated
-        rows.append(summarise(log, result.wall_time, delivered))
-        print_row(seed, rows[-1])
-    return rows
+def goal(configs, seeds, runs, smoke, out):
+    rows = {}
+    for config in configs:
+        if smoke:
+            config = config.replace(episodes=4, learning_starts=0, validate_every=2, envs=2)
+        print(f"\n{config.name}: {config.episodes} episodes x {config.envs} environments, "
+              "delivered = best on the held-out validation cases")
+        print(" seed |  wall (cpu)   | training | worst over T (ratio @ T) | masses: reduction vs solid"
+              " (150, 200, 350, 450 g)  | target ideal | testbed: worst T, 350/450 g | target")
+        rows[config.name] = []
+        for seed in seeds:
+            agent, result = trained_agent(config, seed)
+            times = FINE_TIMES if not smoke else (0.4, 0.6)
+            masses = PLANT_MASSES if not smoke else (0.35, 0.45)
+            ideal = generalisation_sweep((config.name, "solid"), times, masses,
+                                         agents={config.name: agent})
+            bench = generalisation_sweep((config.name, "solid"), times, masses,
+                                         testbed=VIRTUAL_TESTBED, runs=runs,
+                                         agents={config.name: agent})
+            a, b = check_target(ideal, config.name), check_target(bench, config.name)
+            red = {m: 1.0 - r for m, r in a["mass_ratio"].items()}
+            row = {"seed": seed, "wall_time_s": result.wall_time, "cpu_time_s": result.cpu_time,
+                   "training_reduction": a["training_reduction"],
+                   "worst_time_ratio": a["worst_time_ratio"], "worst_time": a["worst_time"],
+                   "mass_reduction": red, "met_ideal": a["met"],
+                   "testbed_worst_time_ratio": b["worst_time_ratio"],
+                   "testbed_mass_reduction": {m: 1.0 - r for m, r in b["mass_ratio"].items()},
+                   "met_testbed": b["met"],
+                   "within_time": result.wall_time <= GOAL_SECONDS}
+            rows[config.name].append(row)
+            shown = "  ".join(f"{100 * red[m]:6.1f}" for m in sorted(red) if m != 0.098
+                              and m != 0.281)
+            print(f" {seed:4d} | {result.wall_time:5.1f}s ({result.cpu_time:5.1f}s) "
+                  f"| {100 * a['training_reduction']:6.1f} % "
+                  f"| {a['worst_time_ratio']:6.2f} @ {a['worst_time']:.2f} s          | {shown:>40} % "
+                  f"| {'MET' if a['met'] else 'not met':>7}      | {b['worst_time_ratio']:5.2f}, "
+                  + "/".join(f"{100 * (1 - b['mass_ratio'][m]):.0f}" for m in (0.35, 0.45)
+                             if m in b['mass_ratio'])
+                  + f" %        | {'MET' if b['met'] else 'not met'}")
+        table = rows[config.name]
+        med = lambda key: float(np.median([r[key] for r in table]))  # noqa: E731
+        both = sum(r["met_ideal"] and r["met_testbed"] and r["within_time"] for r in table)
+        print(f" median | {med('wall_time_s'):5.1f}s ({med('cpu_time_s'):5.1f}s) | "
+              f"{100 * med('training_reduction'):6.1f} % | "
+              f"{med('worst_time_ratio'):6.2f} | testbed worst {med('testbed_worst_time_ratio'):.2f}"
+              f"; masses (median reduction): " + ", ".join(
+                  f"{1e3 * m:.0f} g {100 * np.median([r['mass_reduction'][m] for r in table]):.1f} %"
+                  for m in sorted(table[0]["mass_reduction"])))
+        print(f" target met on the ideal plant and the testbed within {GOAL_SECONDS:g} s: "
+              f"{both} of {len(table)} seeds (goal: >= 4 of 5)")
+    path = Path(out) / f"goal_{'_'.join(rows)}.json"
+    path.write_text(json.dumps(rows, indent=1) + "\n")
+    print(f"\nwritten to {path}")
 
 
-def goal_verdict(rows):
-    ok = [r["delivered"] >= GOAL_REDUCTION and r["wall_time"] <= GOAL_SECONDS for r in rows]
-    median_ok = [r["median_last_third"] >= GOAL_MEDIAN for r in rows]
-    print(f"seeds with >= 90 % after smoothing within {GOAL_SECONDS:g} s: {sum(ok)} of {len(rows)}; "
-          f"median of the last third >= 80 %: {sum(median_ok)} of {len(rows)}; "
-          f"goal {'MET' if sum(ok) >= GOAL_SEEDS and all(median_ok) else 'NOT met'}")
+def table1(seeds, smoke, out):
+    from elastolab import TESTBED, rest_to_rest
+    from elastolab.designs.dqn.training import train
+    from elastolab.designs.dqn.validation import ResidualMap
+    from elastolab.evaluation.metrics import residual_acceleration
+    from elastolab.designs.dqn.smoothing import raw_profile, raw_residual
+    from elastolab.designs.dqn.table1 import bang_bang
+
+    config = TABLE1 if not smoke else TABLE1.replace(episodes=6, learning_starts=0,
+                                                     validate_every=2)
+    print(f"\nTable 1 settings: {config.episodes} episodes, gamma {config.gamma}, buffer "
+          f"{config.buffer_size:,}, lr {config.learning_rate:g}, target copy every "
+          f"{config.target_update}; delivered = the last network")
+    result = train(config, seeds=list(seeds), progress=not smoke)
+    reference = rest_to_rest(config.distance, config.duration)
+    seeds_out = []
+    for i, seed in enumerate(seeds):
+        weights = {k: v[i:i + 1] for k, v in result.weights.items()}
+        agent = Agent(weights, config, seed, {})
+        a = agent.corrections(reference, TESTBED)
+        solid = residual_acceleration(reference, TESTBED)
+        raw = float(raw_residual(raw_profile(reference, a, config.control_step), reference,
+                                 TESTBED)[0])
+        smoothed = float(ResidualMap(config.duration, TESTBED, config.smoothing)(a)[0])
+        curve = [e["training_case_reduction"][i] for e in result.log]
+        seeds_out.append({"seed": seed, "episode": [e["episode"] for e in result.log],
+                          "training_case_reduction": curve, "corrections": a.tolist(),
+                          "raw_reduction": 1 - raw / solid, "smoothed_reduction":
+                          1 - smoothed / solid, **bang_bang(a)})
+        s = seeds_out[-1]
+        print(f" seed {seed}: final raw reduction {100 * s['raw_reduction']:7.1f} %, smoothed "
+              f"{100 * s['smoothed_reduction']:7.1f} %, best smoothed during training "
+              f"{100 * max(curve):6.1f} %; {100 * s['at_limits']:.0f} % of actions at +-3 cm, "
+              f"{s['sign_changes']} sign changes, largest jump {s['largest_jump_mm']:.1f} mm")
+    data = {"config": {k: getattr(config, k) for k in config.__dataclass_fields__},
+            "wall_time_s": result.wall_time, "seeds": seeds_out}
+    path = Path(out) / "table1_log.json"
+    path.write_text(json.dumps(data, indent=1) + "\n")
+    print(f"written to {path} ({result.wall_time:.0f} s of training)")
 
 
-def run_sb3(config, seeds):
-    """SB3 DQN (vanilla target) with the settings of ``config`` that SB3 can express.
-
-    Same environment, lock-step copies (a vectorised env of ``config.envs``), one gradient step
-    per lock-step round, n-step returns, the Adam step-size schedule, target copies counted in
-    gradient steps, buffer, batch, gamma.  Not expressible: exploration local to the greedy
-    action (SB3 explores uniformly; its eps decays linearly to the same floor at the same
-    episode) and delivering the best validated network (SB3 delivers the last; "best" is printed).
-    SB3 also uses a Huber loss and clips gradients at norm 10 (its defaults).
-    """
+def sb3_recipe(seeds, smoke):
+    """SB3 DQN and elastolab on the same settings; wall time to the same validation score."""
     import gymnasium as gym
     import torch
-    from stable_baselines3 import DQN
+    from stable_baselines3 import DQN as SB3DQN
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import DummyVecEnv
 
-    import elastolab.designs.dqn  # noqa: F401  (registers the environment)
-    from elastolab.designs.dqn.dynamics import ACTIONS
+    from elastolab import TESTBED  # importing elastolab registers the environment
+    from elastolab.designs.dqn.training import train
 
-    reference = rest_to_rest(config.distance, config.duration)
-    steps_per_episode = round(config.duration / config.control_step)
-    budget = config.episodes * config.envs * steps_per_episode  # environment steps
+    config = DQN if not smoke else DQN.replace(episodes=4, learning_starts=0, validate_every=2,
+                                               envs=2)
+    steps = round(config.duration / config.control_step)
+    budget = config.episodes * config.envs * steps
     final_lr = config.final_learning_rate or config.learning_rate
-    rows = []
-
-    def learning_rate(progress_remaining):  # SB3 counts progress from 1 down to 0
-        return final_lr + progress_remaining * (config.learning_rate - final_lr)
+    validator = Validator(validation_cases(config.time_fraction), 1, TESTBED,
+                          config.env_options, config.smoothing)
 
     class Validate(BaseCallback):
         def __init__(self):
@@ -118,84 +188,163 @@ def run_sb3(config, seeds):
             self.log, self.start = [], time.perf_counter()
 
         def _on_step(self):
-            if self.num_timesteps % (config.validate_every * steps_per_episode * config.envs) == 0:
-                env = gym.make("elastolab/ElasticHandling-v0").unwrapped
-                obs, _ = env.reset()
-                corrections = []
-                for _ in range(steps_per_episode):
-                    with torch.no_grad():
-                        q = self.model.q_net(torch.as_tensor(obs[None]))
-                    action = int(q.argmax())
-                    corrections.append(ACTIONS[action])
-                    obs, *_ = env.step(action)
-                score = score_corrections(np.array(corrections), reference, env.model.load)
-                self.log.append({"wall_time": time.perf_counter() - self.start,
-                                 "smoothed_reduction": float(score["smoothed_reduction"][0])})
+            if self.num_timesteps % (config.validate_every * steps * config.envs) == 0:
+                layers = [m for m in self.model.q_net.q_net if isinstance(m, torch.nn.Linear)]
+                w = {"w1": layers[0].weight.detach().numpy().T[None],
+                     "b1": layers[0].bias.detach().numpy()[None, None],
+                     "w2": layers[1].weight.detach().numpy().T[None],
+                     "b2": layers[1].bias.detach().numpy()[None, None]}
+                score = float(validator.score(validator.residuals(w))[0])
+                self.log.append((time.perf_counter() - self.start, score))
             return True
 
+    print(f"\nSB3 DQN (vanilla target, eq. 5) against elastolab (Double DQN, eq. 6), "
+          f"{config.name} settings: {config.episodes} episodes x {config.envs} environments, "
+          f"random starts |e| <= {1e3 * config.initial_error:g} mm, |e'| <= "
+          f"{config.initial_rate:g} m/s")
+    print(" seed | elastolab: wall, best score | SB3: wall, best score | level | time to level:"
+          " elastolab, SB3 | ratio")
+    ratios = []
     for seed in seeds:
+        ours = train(config, seeds=[seed], progress=False)
+        ours_log = [(e["wall_time"], e["validation_score"][0]) for e in ours.log]
         torch.manual_seed(seed)
-        env = DummyVecEnv([lambda: gym.make("elastolab/ElasticHandling-v0")] * config.envs)
-        decay_episodes = np.log(1.0 / config.exploration_min) / config.exploration_decay
-        model = DQN("MlpPolicy", env, learning_rate=learning_rate, gamma=config.gamma,
-                    n_steps=config.n_step, buffer_size=config.buffer_size,
-                    batch_size=config.batch_size, learning_starts=config.learning_starts,
-                    target_update_interval=config.target_update * config.envs,  # in env steps
-                    train_freq=1, gradient_steps=config.updates_per_step,
-                    exploration_initial_eps=1.0, exploration_final_eps=config.exploration_min,
-                    exploration_fraction=min(1.0, decay_episodes / config.episodes),
-                    policy_kwargs=dict(net_arch=[48]), seed=seed, device="cpu", verbose=0)
+        kwargs = dict(initial_error=config.initial_error, initial_rate=config.initial_rate,
+                      **config.env_options)
+        env = DummyVecEnv([lambda: gym.make("elastolab/ElasticHandling-v0", **kwargs)]
+                          * config.envs)
+        decay = np.log(1.0 / config.exploration_min) / max(config.exploration_decay, 1e-12)
+        model = SB3DQN("MlpPolicy", env, learning_rate=lambda p: final_lr + p * (
+            config.learning_rate - final_lr), gamma=config.gamma, n_steps=config.n_step,
+            buffer_size=config.buffer_size, batch_size=config.batch_size,
+            learning_starts=config.learning_starts,
+            target_update_interval=config.target_update * config.envs, train_freq=1,
+            gradient_steps=config.updates_per_step, exploration_initial_eps=1.0,
+            exploration_final_eps=config.exploration_min,
+            exploration_fraction=min(1.0, decay / config.episodes),
+            policy_kwargs=dict(net_arch=[48]), seed=seed, device="cpu", verbose=0)
         callback = Validate()
         began = time.perf_counter()
         model.learn(total_timesteps=budget, callback=callback)
-        wall = time.perf_counter() - began
-        rows.append(summarise(callback.log, wall, callback.log[-1]["smoothed_reduction"]))
-        print_row(seed, rows[-1])
-    return rows
+        sb3_wall = time.perf_counter() - began
+        level = max(min(s for _, s in ours_log), min(s for _, s in callback.log))
+        t_ours = next(t for t, s in ours_log if s <= level)
+        t_sb3 = next(t for t, s in callback.log if s <= level)
+        ratios.append(t_sb3 / t_ours)
+        print(f" {seed:4d} | {ours.wall_time:6.1f} s, {min(s for _, s in ours_log):6.2f}      "
+              f"| {sb3_wall:6.1f} s, {min(s for _, s in callback.log):6.2f} | {level:5.2f} | "
+              f"{t_ours:6.1f} s, {t_sb3:6.1f} s | {ratios[-1]:4.1f}x")
+    print(f"SB3 / elastolab wall time to the same validation score: median "
+          f"{np.median(ratios):.1f}x (goal >= 3x)")
 
 
-def main():
+def ablation(method, seeds, smoke, out):
+    from elastolab.designs.dqn.ablation import BUFFER_SIZES, last_third_median, run_buffer_ablation
+
+    config = CONFIGS[method]
+    if smoke:
+        config = config.replace(episodes=6, learning_starts=0, validate_every=2, envs=2)
+    data = run_buffer_ablation(config, seeds, BUFFER_SIZES, progress=not smoke)
+    print(f"\nreplay buffer ablation, {config.name} otherwise: median over the last third of "
+          "training of the training-case smoothed reduction, and best validation score")
+    for size, curve in data["curves"].items():
+        medians = last_third_median(curve["smoothed_reduction"])
+        best = np.min(np.asarray(curve["validation_score"]), axis=0)
+        print(f" buffer {int(size):>9,}: " + "  ".join(f"{100 * m:6.1f} %" for m in medians)
+              + f"   >= 80 % on {int((medians >= 0.8).sum())} of {medians.size}; best scores "
+              + " ".join(f"{b:.2f}" for b in best) + f"  ({curve['wall_time_s']:.0f} s)")
+    path = Path(out) / "buffer_ablation.json"
+    path.write_text(json.dumps(data, indent=1) + "\n")
+    print(f"written to {path}")
+
+
+def threads(smoke):
+    import torch
+
+    from elastolab.designs.dqn.network import QNetwork
+    from elastolab.designs.dqn.training import td_loss
+
+    n = 200 if smoke else 3000
+    print("\none Double DQN gradient step (batch 128, 2-48-101), fused Adam")
+    for count in (1, 5):
+        for t in (1, 2):
+            torch.set_num_threads(t)
+            online, target = QNetwork(count, range(count)), QNetwork(count, range(count))
+            optimizer = torch.optim.Adam(online.parameters(), lr=1e-3, fused=True)
+            batch = (torch.randn(count, 128, 2), torch.randint(0, 101, (count, 128)),
+                     torch.randn(count, 128), torch.randn(count, 128, 2),
+                     torch.full((count, 128), 0.5))
+            for i in range(n + 100):
+                if i == 100:
+                    began = time.perf_counter()
+                loss = td_loss(online, target, batch)
+                optimizer.zero_grad(set_to_none=True)
+                loss.backward()
+                optimizer.step()
+            print(f" {count} network(s), {t} thread(s): "
+                  f"{1e6 * (time.perf_counter() - began) / n:6.0f} us a step")
+
+
+def sweep(runs, smoke, out):
+    times = FINE_TIMES if not smoke else (0.4, 0.6)
+    masses = PLANT_MASSES if not smoke else (0.2, 0.45)
+    methods = SWEEP_METHODS if not smoke else ("fbc", "linear_feedback", "solid")
+    for name, testbed in (("ideal", None), ("testbed", VIRTUAL_TESTBED)):
+        began = time.perf_counter()
+        result = generalisation_sweep(methods, times, masses, testbed=testbed, runs=runs)
+        path = result.save(Path(out) / f"generalisation_{name}.json")
+        print(f"\n{name} ({time.perf_counter() - began:.0f} s), written to {path}")
+        for method in ("dqn", "dqn_markov"):
+            if method in methods:
+                r = check_target(result, method)
+                print(f" {method:10s}: training case {100 * r['training_reduction']:.1f} %, worst "
+                      f"motion time {r['worst_time_ratio']:.2f} x allowance at {r['worst_time']:.2f}"
+                      " s; masses " + ", ".join(f"{1e3 * m:.0f} g {100 * (1 - v):.0f} %"
+                                                 for m, v in r["mass_ratio"].items())
+                      + f"; target {'MET' if r['met'] else 'not met'}")
+
+
+def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--goal", action="store_true")
-    parser.add_argument("--table1", action="store_true")
-    parser.add_argument("--sb3", action="store_true")
-    parser.add_argument("--sb3-recipe", action="store_true")
-    parser.add_argument("--ablation", action="store_true")
-    parser.add_argument("--seeds", type=int, default=None, help="number of seeds")
-    args = parser.parse_args()
-    every = not (args.goal or args.table1 or args.sb3 or args.sb3_recipe or args.ablation)
-    print(f"cores: {os.cpu_count()}, load average before: {os.getloadavg()[0]:.2f}")
-    if args.goal or every:
-        print(f"\nRECIPE configuration ({RECIPE.episodes} episodes x {RECIPE.envs} environments, "
-              "delivered = best validated network)\n" + HEADER)
-        goal_verdict(run_elastolab(RECIPE, range(args.seeds or 5)))
-    table1_rows = None
-    if args.table1 or args.sb3 or every:
-        print(f"\nTABLE1 configuration, elastolab Double DQN ({TABLE1.episodes} episodes, "
-              "delivered = last network)\n" + HEADER)
-        table1_rows = run_elastolab(TABLE1, range(args.seeds or 3))
-    if args.sb3 or every:
-        print("\nTABLE1 settings, Stable-Baselines3 DQN (vanilla target, eq. 5), same environment "
-              "and step budget\n" + HEADER)
-        sb3_rows = run_sb3(TABLE1, range(args.seeds or 3))
-        ratio = np.mean([r["wall_time"] for r in sb3_rows]) / np.mean(
-            [r["wall_time"] for r in table1_rows])
-        print(f"\nwall time SB3 / elastolab for the same {TABLE1.episodes * 40} steps: {ratio:.1f}x")
-    if args.sb3_recipe:
-        print("\nRECIPE settings that SB3 can express, Stable-Baselines3 DQN (vanilla target, uniform "
-              "exploration, last network delivered)\n" + HEADER)
-        run_sb3(RECIPE, range(args.seeds or 3))
-    if args.ablation:
-        ablation = run_buffer_ablation(range(args.seeds or 5))
-        print("\nreplay buffer ablation, RECIPE otherwise (median smoothed reduction, last third)")
-        for size, curve in ablation["curves"].items():
-            medians = last_third_median(curve["smoothed_reduction"])
-            print(f"buffer {int(size):>9,}: " + "  ".join(f"{100 * m:5.1f} %" for m in medians)
-                  + f"   >= 80 % on {int((medians >= GOAL_MEDIAN).sum())} of {medians.size}")
-        ABLATION_FILE.write_text(json.dumps(ablation, indent=1) + "\n")
-        print(f"written to {ABLATION_FILE}")
-    print(f"load average after: {os.getloadavg()[0]:.2f}")
+    for mode in ("goal", "table1", "sb3-recipe", "ablation", "threads", "sweep"):
+        parser.add_argument(f"--{mode}", action="store_true")
+    parser.add_argument("--seeds", type=int, default=None, help="number of seeds (from 0)")
+    parser.add_argument("--runs", type=int, default=10, help="testbed runs a case (--goal)")
+    parser.add_argument("--smoke", action="store_true", help="a few seconds: what CI runs")
+    parser.add_argument("--method", default=None, choices=("dqn", "dqn_markov"),
+                        help="only this agent in --goal; the agent of --ablation "
+                             "(default: both in --goal, dqn_markov in --ablation)")
+    args = parser.parse_args(argv)
+    modes = [m for m in ("goal", "table1", "sb3_recipe", "ablation", "threads", "sweep")
+             if getattr(args, m)]
+    if not modes:
+        parser.error("choose at least one of --goal, --table1, --sb3-recipe, --ablation, "
+                     "--threads, --sweep")
+    print(f"cores: {os.cpu_count()}, load average before: {load_average()}")
+    scratch = tempfile.TemporaryDirectory() if args.smoke else None
+    outputs = {"goal": Path(scratch.name) if scratch else Path("."),
+               "table1": Path(scratch.name) if scratch else DATA["dqn"],
+               "ablation": Path(scratch.name) if scratch else DATA[args.method or "dqn_markov"]}
+    count = args.seeds or (1 if args.smoke else None)
+    runs = 2 if args.smoke else args.runs
+    if "goal" in modes:
+        goal([CONFIGS[args.method]] if args.method else [DQN, DQN_MARKOV], range(count or 5),
+             runs, args.smoke, outputs["goal"])
+    if "table1" in modes:
+        table1(range(count or 3), args.smoke, outputs["table1"])
+    if "sb3_recipe" in modes:
+        sb3_recipe(range(count or 3), args.smoke)
+    if "ablation" in modes:
+        ablation(args.method or "dqn_markov", range(count or 5), args.smoke, outputs["ablation"])
+    if "threads" in modes:
+        threads(args.smoke)
+    if "sweep" in modes:
+        sweep(runs, args.smoke, outputs["table1"])
+    print(f"load average after: {load_average()}")
+    if scratch:
+        scratch.cleanup()
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -1,7 +1,8 @@
 """The package's layers import downwards only, without cycles, and without optional extras on import.
 
 Layers, lowest first: model -> designs -> evaluation -> presentation -> course -> cli.
-``elastolab._validation`` (argument checks) sits below them all; the package's
+``elastolab._validation`` (argument checks) and ``elastolab._output`` (output folders) sit
+below them all; the package's
 ``__init__`` (the public API) and ``__main__`` sit on top.  Every import in
 every module counts, also one inside a function.
 """
@@ -17,7 +18,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parent.parent / "elastolab"
 
-LAYERS = ["_validation", "model", "designs", "evaluation", "presentation", "course", "cli"]
+LAYERS = ["base", "model", "designs", "evaluation", "presentation", "course", "cli"]
+BASE = {"_validation", "_output"}  # argument checks and output folders: below every layer
 
 
 def _module_name(path: Path) -> str:
@@ -60,7 +62,7 @@ def _layer(name: str) -> int:
     parts = name.split(".")
     if len(parts) == 1 or parts[1] == "__main__":
         return len(LAYERS)
-    return LAYERS.index(parts[1])
+    return 0 if parts[1] in BASE else LAYERS.index(parts[1])
 
 
 GRAPH = {name: _imports(name) for name in MODULES}
@@ -69,7 +71,7 @@ GRAPH = {name: _imports(name) for name in MODULES}
 def test_every_module_belongs_to_a_layer():
     for name in MODULES:
         parts = name.split(".")
-        assert len(parts) == 1 or parts[1] in LAYERS + ["__main__"], f"{name} is in no layer"
+        assert len(parts) == 1 or parts[1] in LAYERS + ["__main__"] + sorted(BASE), f"{name} is in no layer"
 
 
 @pytest.mark.parametrize("name", sorted(MODULES))

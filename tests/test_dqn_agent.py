@@ -1,64 +1,108 @@
-"""Double DQN: the eq. (6) target, the hand-written gradient, smoothing constraints, checkpoints."""
-
-import json
+"""Double DQN learning: the eq. (6) target, torch's Adam, replay, n-step returns, determinism."""
 
 import numpy as np
 import pytest
+import torch
 
 import elastolab as el
-from elastolab.designs.dqn.dynamics import ACTIONS
-from elastolab.designs.dqn.agent import load, save
-from elastolab.designs.dqn.network import Adam, QNetwork, double_dqn_target
-from elastolab.designs.dqn.smoothing import raw_profile, smooth
-from elastolab.designs.dqn.training import (RECIPE, TABLE1, DQNConfig, ReplayBuffer, n_step_transitions,
-                                    train)
+from elastolab.designs.dqn import ACTIONS
+from elastolab.designs.dqn.config import DQN, DQN_MARKOV, TABLE1, DQNConfig
+from elastolab.designs.dqn.network import QNetwork, double_dqn_target
+from elastolab.designs.dqn.policy import q_values
+from elastolab.designs.dqn.smoothing import raw_profile, smooth, smooth_corrections
+from elastolab.designs.dqn.training import ReplayBuffer, n_step_transitions, td_loss, train
 
 
 def _handcrafted(values_of_state):
-    """A 2-48-101 network whose Q-values are ``values_of_state`` (101,) for obs (1, 0)."""
-    q = QNetwork(1)
-    q.theta[:] = 0.0
-    q.w1[0, 0, 0] = 1.0                  # hidden unit 0 = relu(obs[0])
-    q.w2[0, 0, :] = values_of_state      # Q(s, a) = obs[0] * values[a]
+    """A 2-48-101 network whose Q-values are obs[0] * ``values_of_state`` (101,) for obs[0] > 0."""
+    q = QNetwork(1, seeds=[0])
+    with torch.no_grad():
+        for p in q.parameters():
+            p.zero_()
+        q.w1[0, 0, 0] = 1.0                                  # hidden unit 0 = relu(obs[0])
+        q.w2[0, 0, :] = torch.as_tensor(values_of_state)     # Q(s, a) = obs[0] * values[a]
     return q
 
 
-def test_double_dqn_target_uses_online_argmax_and_target_value():
-    online_values = np.zeros(101, np.float32)
-    online_values[7] = 5.0               # online network prefers action 7
-    target_values = np.arange(101, dtype=np.float32)  # target network prefers action 100
+def test_double_dqn_target_differs_from_the_vanilla_target_where_the_networks_disagree():
+    online_values = torch.zeros(101)
+    online_values[7] = 5.0                         # the online network prefers action 7
+    target_values = torch.arange(101.0)            # the target network prefers action 100
     online, target = _handcrafted(online_values), _handcrafted(target_values)
-    next_obs = np.array([[[1.0, 0.0]]], np.float32)
-    u = double_dqn_target(online, target, np.array([[0.5]]), next_obs, np.array([[0.9]]))
-    assert u[0, 0] == pytest.approx(0.5 + 0.9 * 7.0)     # target's value of the online argmax
-    vanilla = 0.5 + 0.9 * target(next_obs).max()          # eq. (5) would give 0.5 + 0.9 * 100
+    next_obs = torch.tensor([[[1.0, 0.0]]])
+    u = double_dqn_target(online, target, torch.tensor([[0.5]]), next_obs, torch.tensor([[0.9]]))
+    assert u.item() == pytest.approx(0.5 + 0.9 * 7.0)       # eq. (6): target's value of action 7
+    vanilla = 0.5 + 0.9 * target(next_obs).max().item()     # eq. (5) would give 90.5
     assert vanilla == pytest.approx(90.5)
-    terminal = double_dqn_target(online, target, np.array([[0.5]]), next_obs, np.array([[0.0]]))
-    assert terminal[0, 0] == pytest.approx(0.5)
+    terminal = double_dqn_target(online, target, torch.tensor([[0.5]]), next_obs,
+                                 torch.tensor([[0.0]]))
+    assert terminal.item() == pytest.approx(0.5)
 
 
-def test_gradient_matches_finite_differences():
-    rng = np.random.default_rng(0)
-    q = QNetwork(2, seeds=[3, 4])
-    q.theta = q.theta.astype(np.float64)
-    q._bind(q, q.theta, 2)
-    obs = rng.standard_normal((2, 6, 2))
-    actions = rng.integers(0, 101, (2, 6))
-    targets = rng.standard_normal((2, 6))
-    _, grad = q.gradient(obs, actions, targets)
-    for j in rng.choice(q.theta.size, 40, replace=False):
-        q.theta[j] += 1e-6
-        up = q.gradient(obs, actions, targets)[0].sum()
-        q.theta[j] -= 2e-6
-        down = q.gradient(obs, actions, targets)[0].sum()
-        q.theta[j] += 1e-6
-        assert grad[j] == pytest.approx((up - down) / 2e-6, abs=1e-6)
+def test_td_loss_gradient_flows_only_into_the_online_network():
+    online, target = QNetwork(1, seeds=[0]), QNetwork(1, seeds=[1])
+    batch = (torch.randn(1, 8, 2), torch.randint(0, 101, (1, 8)), torch.randn(1, 8),
+             torch.randn(1, 8, 2), torch.full((1, 8), 0.5))
+    td_loss(online, target, batch).backward()
+    assert all(p.grad is not None and p.grad.abs().sum() > 0 for p in [online.w2, online.b2])
+    assert all(p.grad is None for p in target.parameters())
 
 
-def test_networks_of_a_batch_are_independent_of_each_other():
+@pytest.mark.parametrize("loss", ["mse", "huber"])
+def test_td_loss_is_the_mean_over_the_batch_summed_over_networks(loss):
+    online, target = QNetwork(2, seeds=[0, 1]), QNetwork(2, seeds=[2, 3])
+    batch = (torch.randn(2, 5, 2), torch.randint(0, 101, (2, 5)), torch.randn(2, 5),
+             torch.randn(2, 5, 2), torch.full((2, 5), 0.8))
+    obs, action, ret, next_obs, discount = batch
+    u = double_dqn_target(online, target, ret, next_obs, discount)
+    q = online(obs).gather(-1, action[..., None]).squeeze(-1)
+    error = q - u
+    expected = (error**2 if loss == "mse" else torch.where(
+        error.abs() < 1, 0.5 * error**2, error.abs() - 0.5)).mean(dim=1).sum()
+    assert td_loss(online, target, batch, loss).item() == pytest.approx(expected.item(), rel=1e-6)
+
+
+def test_training_uses_torch_adam_and_matches_a_manual_adam_step():
+    """One step of the training's optimiser is torch.optim.Adam's (no hand-written optimiser)."""
+    import inspect
+
+    import elastolab.designs.dqn.training as training
+
+    assert "torch.optim.Adam(" in inspect.getsource(training.train)
+    q = QNetwork(1, seeds=[4])
+    start = {k: v.detach().clone() for k, v in q.named_parameters()}
+    optimizer = torch.optim.Adam(q.parameters(), lr=1e-2, fused=True)
+    loss = q(torch.ones(1, 3, 2)).square().mean()
+    loss.backward()
+    grads = {k: v.grad.clone() for k, v in q.named_parameters()}
+    optimizer.step()
+    for name, p in q.named_parameters():  # first Adam step: -lr * g / (|g| + eps)
+        g = grads[name]
+        expected = start[name] - 1e-2 * g / (g.abs() + 1e-8)
+        torch.testing.assert_close(p.detach(), expected, rtol=1e-5, atol=1e-7)
+
+
+def test_numpy_greedy_forward_equals_the_torch_module():
+    q = QNetwork(3, seeds=[0, 1, 2], inputs=3)
+    obs = torch.randn(3, 200, 3) * 3.0
+    with torch.no_grad():
+        expected = q(obs).numpy()
+    got = q_values(q.numpy_views(), obs.numpy())
+    np.testing.assert_allclose(got, expected, rtol=1e-5, atol=1e-5)
+    assert (got.argmax(-1) == expected.argmax(-1)).mean() > 0.999
+
+
+def test_networks_of_a_batch_are_initialised_independently_of_each_other():
     alone = QNetwork(1, seeds=[5])
     together = QNetwork(3, seeds=[1, 5, 9])
-    np.testing.assert_array_equal(alone.theta, together.select(1).theta)
+    for name, p in alone.named_parameters():
+        torch.testing.assert_close(p[0], getattr(together, name)[1], rtol=0, atol=0)
+
+
+def test_initialisation_bounds_are_those_of_torch_linear():
+    q = QNetwork(1, seeds=[0])
+    assert q.w1.abs().max() <= 2**-0.5 and q.w2.abs().max() <= 48**-0.5
+    assert q.w1.abs().max() > 0.6 * 2**-0.5 and q.w2.abs().max() > 0.9 * 48**-0.5
 
 
 def test_n_step_returns_cut_at_the_episode_end():
@@ -70,16 +114,78 @@ def test_n_step_returns_cut_at_the_episode_end():
     np.testing.assert_array_equal(s_next[0, 0], obs[0, 0, 2])
 
 
+def test_replay_buffer_keeps_only_the_most_recent_transitions():
+    buffer = ReplayBuffer(seeds=1, capacity=5, obs_size=2)
+    for start in (0, 3, 6):  # 9 transitions into a ring of 5: 0..3 are overwritten
+        k = np.arange(start, start + 3, dtype=np.float32)[None]
+        buffer.add(np.stack([k, k], -1), k.astype(np.int64), k, np.stack([k, k], -1), k)
+    assert buffer.size == 5
+    assert sorted(buffer.action[0].tolist()) == [4, 5, 6, 7, 8]
+    obs, action, ret, next_obs, discount = buffer.sample([np.random.default_rng(0)], 200)
+    assert set(action[0].tolist()) == {4, 5, 6, 7, 8}
+    np.testing.assert_array_equal(obs[0, :, 0].numpy(), action[0].numpy())  # rows stay aligned
+
+
+def test_a_buffer_smaller_than_one_round_of_episodes_is_refused():
+    with pytest.raises(ValueError, match="buffer_size must be at least envs"):
+        train(DQN.replace(episodes=1, buffer_size=100), seeds=[0], progress=False)
+
+
+@pytest.mark.parametrize("config", [DQN, DQN_MARKOV], ids=["dqn", "dqn_markov"])
+def test_training_is_reproducible_for_a_seed(config):
+    config = config.replace(episodes=4, learning_starts=0, validate_every=2, envs=2)
+    first = train(config, seeds=[3], progress=False)
+    second = train(config, seeds=[3], progress=False)
+    for name in first.weights:
+        np.testing.assert_array_equal(first.weights[name], second.weights[name])
+    assert first.log[-1]["validation_score"] == second.log[-1]["validation_score"]
+    other = train(config, seeds=[4], progress=False)
+    assert not np.array_equal(other.weights["w2"], first.weights["w2"])
+
+
+def test_delivered_network_is_the_best_on_the_validation_cases():
+    result = train(DQN.replace(episodes=6, learning_starts=0, validate_every=1, envs=2),
+                   seeds=[0], progress=False)
+    scores = [e["validation_score"][0] for e in result.log]
+    assert result.log[-1]["best_validation_score"][0] == min(scores)
+    from elastolab.designs.dqn.validation import Validator, validation_cases
+
+    validator = Validator(validation_cases(), 1, el.TESTBED, DQN.env_options, DQN.smoothing)
+    rescored = validator.score(validator.residuals(result.weights))[0]
+    assert rescored == pytest.approx(min(scores), rel=1e-9)
+
+
+def test_ctrl_c_returns_the_best_network_so_far(monkeypatch):
+    import elastolab.designs.dqn.training as training
+
+    calls = {"n": 0}
+    original = training.n_step_transitions
+
+    def interrupt_in_episode_four(*args):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt
+        return original(*args)
+
+    monkeypatch.setattr(training, "n_step_transitions", interrupt_in_episode_four)
+    result = train(DQN.replace(episodes=50, learning_starts=0, validate_every=1, envs=2),
+                   seeds=[0], progress=False)
+    assert result.interrupted and len(result.log) == 3
+    assert result.log[-1]["best_validation_score"][0] == min(
+        e["validation_score"][0] for e in result.log)
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_smoothing_pins_rest_at_both_ends(seed):
     reference = el.rest_to_rest(0.55, 0.4)
     corrections = np.random.default_rng(seed).choice(ACTIONS, 40)  # a chattering profile
-    p = smooth(raw_profile(reference, corrections, 0.01), reference.start, reference.goal)
-    assert p.degree == 19
-    for t, value in ((0.0, 0.0), (0.4, 0.55)):
-        assert float(p(t)) == pytest.approx(value, abs=1e-12)
-        assert float(p(t, 1)) == pytest.approx(0.0, abs=1e-9)
-        assert float(p(t, 2)) == pytest.approx(0.0, abs=1e-6)
+    for jerk_weight in (0.0, 1e-12):
+        p = smooth_corrections(reference, corrections, 0.01, jerk_weight=jerk_weight)[0]
+        assert p.degree == 19
+        for t, value in ((0.0, 0.0), (0.4, 0.55)):
+            assert float(p(t)) == pytest.approx(value, abs=1e-12)
+            assert float(p(t, 1)) == pytest.approx(0.0, abs=1e-9)
+            assert float(p(t, 2)) == pytest.approx(0.0, abs=1e-6)
 
 
 def test_smoothing_is_the_least_squares_fit():
@@ -97,91 +203,31 @@ def test_smoothing_is_the_least_squares_fit():
         assert error(p(t) + bump) > best and error(p(t) - bump) > best
 
 
-def test_adam_matches_the_published_update():
-    x = np.array([1.0], np.float64)
-    opt = Adam(x, learning_rate=0.1)
-    for _ in range(3):
-        opt.step(np.array([2.0]))
-    assert x[0] == pytest.approx(1.0 - 3 * 0.1, abs=1e-6)  # constant gradient: lr per step
-
-
-def test_replay_buffer_keeps_only_the_most_recent_transitions():
-    buffer = ReplayBuffer(seeds=1, capacity=5)
-    for start in (0, 3, 6):  # 9 transitions into a ring of 5: 0..3 are overwritten
-        k = np.arange(start, start + 3, dtype=np.float32)[None]
-        buffer.add(np.stack([k, k], -1), k.astype(np.int64), k, np.stack([k, k], -1), k)
-    assert buffer.size == 5
-    assert sorted(buffer.action[0].tolist()) == [4, 5, 6, 7, 8]
-    obs, action, ret, next_obs, discount = buffer.sample([np.random.default_rng(0)], 200)
-    assert set(action[0].tolist()) == {4, 5, 6, 7, 8}
-    np.testing.assert_array_equal(obs[0, :, 0], action[0])  # rows stay aligned
-
-
-def test_a_buffer_smaller_than_one_round_of_episodes_is_refused():
-    with pytest.raises(ValueError, match="buffer_size must be at least envs"):
-        train(RECIPE.replace(episodes=1, buffer_size=100), seeds=[0], progress=False)
-
-
-def test_training_is_reproducible_for_a_seed():
-    config = RECIPE.replace(episodes=4, learning_starts=0, validate_every=2)
-    first = train(config, seeds=[3], progress=False)
-    second = train(config, seeds=[3], progress=False)
-    np.testing.assert_array_equal(first.network.theta, second.network.theta)
-    assert first.log[-1]["smoothed_reduction"] == second.log[-1]["smoothed_reduction"]
-
-
-def test_checkpoint_round_trip_and_weights_only(tmp_path):
-    import torch
-
-    result = train(TABLE1.replace(episodes=2, learning_starts=0, validate_every=1), seeds=[1],
-                   progress=False)
-    save(result, tmp_path)
-    state = torch.load(tmp_path / "agent.pt", weights_only=True)
-    assert sorted(state) == ["b1", "b2", "w1", "w2"] and state["w1"].shape == (1, 2, 48)
-    agent = load(tmp_path)
-    np.testing.assert_array_equal(agent.network.theta, result.network.theta)
-    assert agent.seed == 1 and agent.config == result.config
-    assert len(json.loads((tmp_path / "training_log.json").read_text())) == 2
-
-
-def test_bad_checkpoints_give_value_errors(tmp_path):
-    import torch
-
-    with pytest.raises(ValueError, match="does not exist"):
-        load(tmp_path)
-    result = train(TABLE1.replace(episodes=1, learning_starts=0), seeds=[0], progress=False)
-    save(result, tmp_path)
-    (tmp_path / "agent.pt").write_bytes(b"not a checkpoint")
-    with pytest.raises(ValueError, match="weights-only"):
-        load(tmp_path)
-    torch.save({"w1": torch.zeros(1, 3, 48)}, tmp_path / "agent.pt")
-    with pytest.raises(ValueError, match="w1, b1, w2, b2"):
-        load(tmp_path)
-    torch.save({"w1": torch.zeros(1, 3, 48), "b1": torch.zeros(1, 1, 48),
-                "w2": torch.zeros(1, 48, 101), "b2": torch.zeros(1, 1, 101)}, tmp_path / "agent.pt")
-    with pytest.raises(ValueError, match="shape"):
-        load(tmp_path)
+def test_jerk_penalty_trades_fit_for_jerk():
+    reference = el.rest_to_rest(0.55, 0.4)
+    corrections = np.random.default_rng(4).choice(ACTIONS[40:61], 40)
+    t = np.linspace(0.0, 0.4, 4001)
+    raw = raw_profile(reference, corrections, 0.01)
+    fits = [smooth(raw, 0.0, 0.55, jerk_weight=w) for w in (0.0, 1e-12, 1e-10)]
+    jerks = [np.sqrt(np.mean(p(t, 3) ** 2)) for p in fits]
+    errors = [np.mean((p(t[:-1]) - raw(t[:-1])) ** 2) for p in fits]
+    assert jerks[0] > jerks[1] > jerks[2] and errors[0] < errors[1] < errors[2]
 
 
 @pytest.mark.parametrize(
     "changes, name",
     [(dict(gamma=1.0), "gamma"), (dict(batch_size=0), "batch_size"),
-     (dict(learning_rate=-1.0), "learning_rate"), (dict(n_step=0), "n_step")],
+     (dict(learning_rate=-1.0), "learning_rate"), (dict(n_step=0), "n_step"),
+     (dict(loss="l1"), "loss"), (dict(observation="phase"), "observation"),
+     (dict(initial_error=-1e-3), "initial_error"), (dict(jerk_weight=float("nan")), "jerk_weight"),
+     (dict(deliver="best"), "deliver"), (dict(episodes=True), "episodes")],
 )
 def test_bad_config_values_name_the_parameter(changes, name):
     with pytest.raises(ValueError, match=name):
         DQNConfig(**changes)
 
 
-def test_linear_feedback_yardstick_reaches_the_issue_figures():
-    from elastolab.designs.dqn.feedback import linear_feedback_corrections
-    from elastolab.designs.dqn.training import score_corrections
-
-    reference = el.rest_to_rest(0.55, 0.4)
-    corrections = linear_feedback_corrections(reference)
-    score = score_corrections(corrections, reference, el.TESTBED)
-    # a = 1.5 e + 0.03 e': about 99 % raw and 94 % after smoothing (issue 3)
-    assert score["raw_reduction"][0] > 0.97 and score["smoothed_reduction"][0] > 0.9
-    np.testing.assert_array_equal(linear_feedback_corrections(reference, gain=0, rate_gain=0), 0.0)
-    with pytest.raises(ValueError, match="gain"):
-        linear_feedback_corrections(reference, gain=-1.0)
+def test_table1_is_the_paper_table():
+    assert (TABLE1.learning_rate, TABLE1.gamma, TABLE1.buffer_size, TABLE1.batch_size,
+            TABLE1.target_update, TABLE1.exploration_decay) == (1e-3, 0.99, 10**6, 128, 30, 0.0036)
+    assert TABLE1.observation == "error" and TABLE1.deliver == "last"

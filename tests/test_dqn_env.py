@@ -8,20 +8,80 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import elastolab as el
-from elastolab import ENV_ID
-from elastolab.designs.dqn.dynamics import ACTIONS
-from elastolab.designs.dqn.env import ElasticHandlingEnv
-from elastolab.designs.dqn.vector_env import VectorElasticHandling
+from elastolab.designs.dqn import ACTIONS, ENV_ID, ElasticHandlingEnv, VectorElasticHandling
 from elastolab.designs.dqn.smoothing import deployed, raw_profile
-from elastolab.designs.dqn.vector_env import ACTION_PENALTY, OBSERVATION_SCALE
+from elastolab.designs.dqn.vector_env import (ACTION_PENALTY, OBSERVATION_SCALE,
+                                      REFERENCE_ACCELERATION_SCALE)
 
 
-def test_registered_env_passes_gymnasium_checker():
-    env = gym.make(ENV_ID)
+@pytest.mark.parametrize("kwargs", [{}, dict(observation="markov"),
+                                    dict(initial_error=0.005, initial_rate=0.1),
+                                    dict(render_mode="rgb_array")])
+def test_registered_env_passes_gymnasium_checker(kwargs):
+    env = gym.make(ENV_ID, **kwargs)
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*infinity.*")  # unbounded errors are honest
-        check_env(env.unwrapped, skip_render_check=True)
+        check_env(env.unwrapped, skip_render_check=kwargs.get("render_mode") is None)
     assert env.action_space.n == 101
+    assert env.observation_space.shape == ((3,) if kwargs.get("observation") == "markov" else (2,))
+
+
+@pytest.mark.parametrize("render_mode", [None, "rgb_array"])
+def test_render_modes_gymnasium_expects(render_mode):
+    env = ElasticHandlingEnv(render_mode=render_mode)
+    env.reset(seed=0)
+    env.step(50)
+    frame = env.render()
+    if render_mode is None:
+        assert frame is None
+    else:
+        assert frame.shape == (64, 320, 3) and frame.dtype == np.uint8 and frame.min() < 255
+    with pytest.raises(ValueError, match="render_mode"):
+        ElasticHandlingEnv(render_mode="human")
+
+
+def test_random_initial_errors_follow_the_seed():
+    env = ElasticHandlingEnv(initial_error=0.004, initial_rate=0.08)
+    first, _ = env.reset(seed=5)
+    again, _ = env.reset(seed=5)
+    other, _ = env.reset(seed=6)
+    np.testing.assert_array_equal(first, again)
+    assert not np.array_equal(first, other)
+    e, rate = first * OBSERVATION_SCALE
+    assert abs(e) <= 0.004 + 1e-9 and abs(rate) <= 0.08 + 1e-9 and (e, rate) != (0.0, 0.0)
+    assert np.array_equal(ElasticHandlingEnv().reset(seed=5)[0], [0.0, 0.0])
+
+
+def test_initial_error_is_the_object_displaced_and_moving():
+    """A start with errors (e0, e0') is the free swing of the plant from that state."""
+    load = el.TESTBED
+    envs = VectorElasticHandling(1, load)
+    obs = envs.reset(errors=[[0.002, -0.03]])
+    np.testing.assert_allclose(obs[0] * OBSERVATION_SCALE, [0.002, -0.03], atol=1e-15)
+    obs, _, _ = envs.step([50])
+    plain = VectorElasticHandling(1, load)
+    plain.reset()
+    base, _, _ = plain.step([50])
+    # the difference is the free response x' = A x from (y, y') = (-e0, -e0') over one step
+    from scipy.linalg import expm
+
+    a = np.array([[0.0, 1.0], [-load.stiffness / load.mass, -load.damping / load.mass]])
+    free = expm(a * 0.01) @ np.array([-0.002, 0.03])
+    np.testing.assert_allclose((base - obs)[0] * OBSERVATION_SCALE, free, rtol=1e-9)
+
+
+def test_markov_observation_carries_the_reference_acceleration_of_the_coming_step():
+    envs = VectorElasticHandling(1, observation="markov")
+    reference = envs.reference
+    obs = envs.reset()
+    seen = [obs[0, 2]]
+    for _ in range(envs.steps):
+        obs, _, _ = envs.step([50])
+        seen.append(obs[0, 2])
+    middle = 0.01 * np.arange(40) + 0.005
+    np.testing.assert_allclose(np.array(seen[:-1]) * REFERENCE_ACCELERATION_SCALE,
+                               reference(middle, 2), rtol=1e-12)
+    assert seen[-1] == 0.0
 
 
 @pytest.mark.parametrize(

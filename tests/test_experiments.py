@@ -175,7 +175,7 @@ def test_compare_cli_refuses_an_existing_output_before_any_work(tmp_path, capsys
     assert main(["compare", "--out", str(tmp_path / "old")]) == 2
     assert "--out must not exist yet (pass --force" in capsys.readouterr().err
     assert main(["compare", "--out", ""]) == 2
-    assert "--out must name an output folder" in capsys.readouterr().err
+    assert "--out must name a folder" in capsys.readouterr().err
     assert main(["compare", "--out", str(tmp_path / "missing" / "out")]) == 2
     assert "--out must be inside an existing folder" in capsys.readouterr().err
     assert main(["compare", "--seed", "-1", "--out", str(tmp_path / "new")]) == 2

@@ -14,7 +14,8 @@ from ..evaluation.testbed import IDEAL, VIRTUAL_TESTBED
 from ..model.scenario import PAPER
 from ..presentation.experiment_figures import figure_boxes, figure_signals
 from ..presentation.tables import comparison_table
-from .options import atomic_directory, check_output, options
+from .._output import atomic_directory, check_output
+from .options import options
 
 __all__ = ["compare", "add_compare_parser"]
 

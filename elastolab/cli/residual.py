@@ -46,8 +46,13 @@ def run_residual(args) -> dict:
     plant, believed = loads_from_args(args)
     with options({"distance": "--distance", "duration": "--duration"}):
         reference = rest_to_rest(distance=args.distance, duration=args.duration)
-    with options({"method": "--method"}):
-        u = design(args.method, reference, believed)
+    with options({"method": "--method", "agent": "--agent"}):
+        if args.agent is None:
+            u = design(args.method, reference, believed)
+        else:  # a trained agent instead of the shipped one
+            from ..designs.dqn.agent import agent_for
+
+            u = agent_for(args.method, args.agent).design(reference, believed)
     with options({"window": "--window"}):
         value = residual_acceleration(u, plant=plant, window=args.window)
     baseline = residual_acceleration(reference, plant=plant, window=args.window)
@@ -55,6 +60,7 @@ def run_residual(args) -> dict:
     below, solid_below = value <= floor, baseline <= solid_floor
     return {
         "method": args.method,
+        "agent": args.agent,
         "residual_acceleration": value,
         "floor": floor,
         "below_floor": below,
@@ -95,6 +101,9 @@ def add_residual_parser(commands) -> None:
     p.add_argument("--duration", type=float, default=PAPER.duration, help="motion time T in s")
     p.add_argument("--distance", type=float, default=PAPER.distance, help="travel in m")
     p.add_argument("--window", type=float, default=PAPER.window, help="window after arrival in s")
+    p.add_argument("--agent", default=None,
+                   help="checkpoint directory of a trained agent (written by 'train') for --method "
+                        "dqn or dqn_markov (default: the shipped agent)")
     _add_load_options(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=run_residual, show=show_residual)

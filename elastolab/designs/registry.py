@@ -33,10 +33,17 @@ def solid(reference: Trajectory, load: ElasticLoad) -> Trajectory:
 
 
 def dqn(reference: Trajectory, load: ElasticLoad) -> Trajectory:
-    """The shipped Double DQN agent's smoothed profile."""
-    from .dqn.agent import dqn_design
+    """The shipped Double DQN agent's smoothed profile (the paper's state, eq. 17)."""
+    from .dqn.agent import shipped_agent
 
-    return dqn_design(reference, load)
+    return shipped_agent("dqn").design(reference, load)
+
+
+def dqn_markov(reference: Trajectory, load: ElasticLoad) -> Trajectory:
+    """The shipped Double DQN agent whose observation also carries the reference acceleration."""
+    from .dqn.agent import shipped_agent
+
+    return shipped_agent("dqn_markov").design(reference, load)
 
 
 METHODS: Dict[str, Callable[[Trajectory, ElasticLoad], Trajectory]] = {
@@ -44,6 +51,7 @@ METHODS: Dict[str, Callable[[Trajectory, ElasticLoad], Trajectory]] = {
     "fbc": fbc,
     "fbc_damping": fbc_damping,
     "dqn": dqn,
+    "dqn_markov": dqn_markov,
     "zv": zv,
     "zvd": zvd,
     "ei": ei,
@@ -61,7 +69,7 @@ def design(method: str, reference: Trajectory, load: ElasticLoad) -> Trajectory:
     Parameters
     ----------
     method : str
-        A name in :data:`METHODS`: "solid", "fbc", "fbc_damping", "dqn", the
+        A name in :data:`METHODS`: "solid", "fbc", "fbc_damping", "dqn", "dqn_markov", the
         input shapers "zv", "zvd", "ei" (the move arrives the shaper's length
         after T) and their "*_equal_time" variants (the move ends at T), see
         :mod:`elastolab.designs.shaping`, and "fbc_robust" (flatness with a double

@@ -30,7 +30,8 @@ METHOD_SOURCES = {
     "fbc": [fbc, derivative_combination],
     "fbc_damping": [fbc_damping, flat_output_trajectory, tcp_from_flat_output, derivative_combination],
     "dqn": ["designs/dqn/dynamics.py", "designs/dqn/env.py", "designs/dqn/vector_env.py",
-            "designs/dqn/network.py", "designs/dqn/training.py", "designs/dqn/smoothing.py",
+            "designs/dqn/config.py", "designs/dqn/network.py", "designs/dqn/policy.py",
+            "designs/dqn/training.py", "designs/dqn/validation.py", "designs/dqn/smoothing.py",
             "designs/dqn/agent.py", "cli/train.py"],
 }
 """What implements each method: functions, or module files under ``elastolab/``.
@@ -94,7 +95,7 @@ def training_time(directory=None):
     dict or None
         ``{"seconds": ..., "validations": entries in training_log.json (or None)}``.
     """
-    directory = _PACKAGE / "data" / "dqn" if directory is None else Path(directory)
+    directory = _PACKAGE / "data" / "dqn" / "agent" if directory is None else Path(directory)
     config = directory / "config.json"
     if not config.is_file():
         return None

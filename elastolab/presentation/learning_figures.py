@@ -1,28 +1,30 @@
-"""Figures of chapter 3: learning curves, the agent's corrections, the replay-buffer ablation.
+"""Figures of chapter 3: learning curves, corrections, the buffer ablation, generalisation.
 
 Each function returns a :class:`matplotlib.figure.Figure` in the course style
-(see :mod:`elastolab._plotstyle`); a notebook shows it with
-:func:`elastolab.experiments.as_image` and a captioned ``glue:figure``.
+(see :mod:`elastolab.presentation.style`); a notebook shows it with
+:func:`elastolab.evaluation.experiments.as_image` and a captioned ``glue:figure``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from . import style
+from . import style as style
 from ..model.trajectory import Trajectory
 from ..designs.dqn.ablation import last_third, last_third_median
+from ..designs.dqn.validation import NOISE_FLOOR
 
-__all__ = ["learning_curve", "corrections", "buffer_ablation"]
+__all__ = ["learning_curve", "corrections", "buffer_ablation", "generalisation", "table1"]
 
 
 @style.styled
 def learning_curve(log, x: str = "episode", best: bool = False, index: int = 0):
-    """Smoothed reduction (%) of the greedy policy at every validation of a training log.
+    """Training-case reduction (%) of the greedy policy at every validation of a training log.
 
-    ``log`` is :attr:`TrainingResult.log <elastolab.dqn.training.TrainingResult>` (per-seed
+    ``log`` is :attr:`TrainingResult.log <elastolab.designs.dqn.training.TrainingResult>` (per-seed
     lists; ``index`` picks the seed) or a shipped ``training_log.json`` (plain numbers);
-    ``x`` is ``"episode"`` or ``"wall_time"`` (s); ``best`` adds the best so far.
+    ``x`` is ``"episode"`` or ``"wall_time"`` (s); ``best`` marks the delivered network, the
+    one with the best score on the held-out validation cases (not on this curve).
     """
     def value(entry, key):
         v = entry[key]
@@ -30,16 +32,16 @@ def learning_curve(log, x: str = "episode", best: bool = False, index: int = 0):
 
     figure, ax = style.new_figure(6.0, 3.0)
     xs = [entry[x] for entry in log]
-    ax.plot(xs, [100 * value(e, "smoothed_reduction") for e in log], ".-",
-            color=style.color("dqn"), label="greedy policy")
+    ys = [100 * value(e, "training_case_reduction") for e in log]
+    ax.plot(xs, ys, ".-", color=style.color("dqn"), label="greedy policy at T = 0.4 s, 281 g")
     if best:
-        ax.plot(xs, [100 * value(e, "best_smoothed_reduction") for e in log],
-                color=style.INK, label="best so far (delivered)")
-        ax.legend(loc="lower right")
+        i = int(np.argmin([value(e, "validation_score") for e in log]))
+        ax.plot([xs[i]], [ys[i]], "o", mfc="none", ms=10, color=style.INK,
+                label="delivered (best on held-out cases)")
+    ax.legend(loc="lower right")
     ax.set_xlabel("episode" if x == "episode" else "training wall time (s)")
     ax.set_ylabel("smoothed reduction (%)")
-    low = min(100 * value(e, "smoothed_reduction") for e in log)
-    ax.set_ylim(max(low - 5, -100), 100)
+    ax.set_ylim(max(min(ys) - 5, -100), 100)
     return figure
 
 
@@ -69,7 +71,7 @@ def corrections(reference: Trajectory, raw: Trajectory, smoothed: Trajectory,
 def buffer_ablation(ablation: dict, threshold: float = 0.8):
     """One panel per buffer size: every seed's smoothed reduction during training.
 
-    ``ablation`` is :func:`~elastolab.dqn.ablation.load_buffer_ablation`'s result; the last
+    ``ablation`` is :func:`~elastolab.designs.dqn.ablation.load_buffer_ablation`'s result; the last
     third of training is shaded and each seed's median there is drawn as a short line.
     """
     curves = ablation["curves"]
@@ -86,4 +88,59 @@ def buffer_ablation(ablation: dict, threshold: float = 0.8):
         ax.set_xlabel("episode")
         ax.set_ylim(-100, 100)
     np.atleast_1d(axes)[0].set_ylabel("smoothed reduction (%)")
+    return figure
+
+
+@style.styled
+def generalisation(sweep, floor: float = NOISE_FLOOR):
+    """Reduction (%) against motion time (281 g) and against plant mass (0.4 s), every method.
+
+    ``sweep`` is a :class:`~elastolab.evaluation.generalisation.Sweep`.  Hollow markers: the residual is below
+    ``floor`` (m/s^2, the testbed's noise floor), where methods cannot be told apart.
+    Reductions below -100 % are drawn at -100 %.
+    """
+    figure, axes = style.new_figure(9.0, 3.6, ncols=2, sharey=True)
+    panels = ((axes[0], "time", np.asarray(sweep.times), sweep.time_residual, "motion time T (s)"),
+              (axes[1], "mass", 1e3 * np.asarray(sweep.masses), sweep.mass_residual,
+               "plant mass (g), designed for 281 g"))
+    for ax, over, x, residuals, xlabel in panels:
+        for method in sweep.methods:
+            if method == "solid":
+                continue
+            y = np.maximum(100 * sweep.reduction(method, over), -100.0)
+            below = np.asarray(residuals[method]) < floor
+            colour = style.color(method)
+            ax.plot(x, y, "-", color=colour, lw=1, label=style.label(method))
+            ax.plot(x[~below], y[~below], "o", ms=3.5, color=colour)
+            ax.plot(x[below], y[below], "o", ms=3.5, mfc="white", color=colour)
+        ax.axhline(0.0, color=style.color("solid"), lw=1.2)
+        ax.set_xlabel(xlabel)
+        ax.set_ylim(-105, 105)
+    axes[0].set_ylabel("reduction vs solid (%)")
+    axes[1].legend(loc="lower right", fontsize=8)
+    style.mark_simulated(figure, "ideal plant" if sweep.plant == "ideal" else
+                         f"virtual testbed, median of {sweep.runs} runs")
+    return figure
+
+
+@style.styled
+def table1(log: dict):
+    """Table 1's settings: every seed's learning curve (left) and final greedy corrections (right).
+
+    ``log`` is :func:`~elastolab.designs.dqn.table1.load_table1_log`'s result.
+    """
+    figure, (curves, steps) = style.new_figure(9.0, 3.2, ncols=2)
+    step = log["config"]["control_step"]
+    for seed in log["seeds"]:
+        curves.plot(seed["episode"], np.maximum(100 * seed["training_case_reduction"], -100),
+                    lw=0.8, label=f"seed {seed['seed']}")
+        a = 1e3 * seed["corrections"]
+        steps.step(step * np.arange(a.size), a, where="post", lw=0.8)
+    curves.set_xlabel("episode")
+    curves.set_ylabel("smoothed reduction (%)")
+    curves.set_ylim(-105, 100)
+    curves.legend(loc="lower right", fontsize=8)
+    steps.set_xlabel("t (s)")
+    steps.set_ylabel("final correction (mm)")
+    steps.set_ylim(-32, 32)
     return figure

@@ -34,6 +34,8 @@ METHOD_COLORS = {
     "ei": "#b8a000",
     "ei_equal_time": "#7a6a00",
     "fbc_robust": "#332288",
+    "dqn_markov": "#56b4e9",
+    "linear_feedback": "#009e73",
 }
 """Colour of each method: Okabe-Ito hues for the paper's four; each input shaper a hue of its
 own, its equal-time variant a darker or lighter shade of it.  The 3D scenes
@@ -51,6 +53,8 @@ COLOR_NAMES = {
     "ei": "gold",
     "ei_equal_time": "olive",
     "fbc_robust": "indigo",
+    "dqn_markov": "sky blue",
+    "linear_feedback": "green",
 }
 """How each method's colour is named in captions (the 3D scenes say which robot is which)."""
 
@@ -66,6 +70,8 @@ METHOD_LABELS = {
     "zvd_equal_time": "ZVD, ends at T",
     "ei_equal_time": "EI, ends at T",
     "fbc_robust": "FBC robust",
+    "dqn_markov": "Double DQN (Markov state)",
+    "linear_feedback": "linear feedback",
 }
 """The paper's names of the methods (section 4.2)."""
 
@@ -116,8 +122,8 @@ def new_figure(width: float = 6.0, height: float = 4.0, layout="constrained", **
 
 
 def color(method: str) -> str:
-    """The method's colour (sky blue for methods not in :data:`METHOD_COLORS`)."""
-    return METHOD_COLORS.get(method, "#56b4e9")
+    """The method's colour (dark grey for methods not in :data:`METHOD_COLORS`)."""
+    return METHOD_COLORS.get(method, "#333333")
 
 
 def color_int(method: str) -> int:
@@ -127,7 +133,7 @@ def color_int(method: str) -> int:
 
 def color_name(method: str) -> str:
     """The name of the method's colour, for captions."""
-    return COLOR_NAMES.get(method, "sky blue")
+    return COLOR_NAMES.get(method, "dark grey")
 
 
 def label(method: str) -> str:

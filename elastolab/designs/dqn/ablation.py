@@ -1,7 +1,9 @@
-"""The replay-buffer ablation of chapter 3: the recipe with a buffer of 1e6 against 5,000.
+"""The replay-buffer ablation of chapter 3: Table 1's buffer of 1e6 against the recipe's 5,000.
 
-``benchmarks/train_dqn.py --ablation`` runs it (about two minutes on 2 cores) and writes
-``elastolab/data/dqn/buffer_ablation.json``, which chapter 3 loads and plots.
+``benchmarks/train_dqn.py --ablation`` runs it with ``dqn_markov`` and writes
+``elastolab/data/dqn_markov/buffer_ablation.json``; the earlier run with the
+eq. (17) state is ``elastolab/data/dqn/buffer_ablation.json``.  Chapter 3
+loads and plots them.
 """
 
 from __future__ import annotations
@@ -12,17 +14,17 @@ from pathlib import Path
 
 import numpy as np
 
-from .agent import SHIPPED
-from .training import RECIPE, train
+from .agent import DATA
+from .config import DQN_MARKOV
 
-__all__ = ["BUFFER_SIZES", "ABLATION_FILE", "run_buffer_ablation", "load_buffer_ablation",
+__all__ = ["BUFFER_SIZES", "ABLATION_FILES", "run_buffer_ablation", "load_buffer_ablation",
            "last_third", "last_third_median"]
 
 BUFFER_SIZES = (1_000_000, 5_000)
 """Table 1's buffer and the recipe's (transitions)."""
 
-ABLATION_FILE = SHIPPED / "buffer_ablation.json"
-"""Where the shipped ablation result lives."""
+ABLATION_FILES = {method: DATA[method] / "buffer_ablation.json" for method in DATA}
+"""Where the shipped ablation results live, by method."""
 
 
 def last_third(values) -> np.ndarray:
@@ -50,23 +52,29 @@ def last_third_median(smoothed_reduction) -> np.ndarray:
     return np.median(last_third(np.asarray(smoothed_reduction, dtype=float)), axis=0)
 
 
-def run_buffer_ablation(seeds=range(5), sizes=BUFFER_SIZES, progress: bool = True) -> dict:
-    """Train :data:`~elastolab.dqn.training.RECIPE` with every buffer size on ``seeds``.
+def run_buffer_ablation(config=DQN_MARKOV, seeds=range(5), sizes=BUFFER_SIZES,
+                        progress: bool = True) -> dict:
+    """Train ``config`` with every buffer size on ``seeds`` (seeds batched in one network).
 
-    Returns a JSON-ready dict: ``config`` (the recipe), ``seeds``, and per size (as a string) the
-    validated ``episode`` numbers and the greedy ``smoothed_reduction`` (validations, seeds).
+    Returns a JSON-ready dict: ``config``, ``seeds``, and per size (as a string) the validated
+    ``episode`` numbers, the training-case ``smoothed_reduction`` (validations, seeds), the
+    held-out ``validation_score`` (validations, seeds) and the wall time.
     """
+    from .training import train
+
     seeds = list(seeds)
     curves = {}
     for size in sizes:
-        result = train(RECIPE.replace(buffer_size=int(size)), seeds=seeds, progress=progress)
-        curves[str(size)] = {"episode": [e["episode"] for e in result.log],
-                             "smoothed_reduction": [e["smoothed_reduction"] for e in result.log],
-                             "wall_time_s": result.wall_time}
-    return {"config": dataclasses.asdict(RECIPE), "seeds": seeds, "curves": curves}
+        result = train(config.replace(buffer_size=int(size)), seeds=seeds, progress=progress)
+        curves[str(size)] = {
+            "episode": [e["episode"] for e in result.log],
+            "smoothed_reduction": [e["training_case_reduction"] for e in result.log],
+            "validation_score": [e["validation_score"] for e in result.log],
+            "wall_time_s": result.wall_time}
+    return {"config": dataclasses.asdict(config), "seeds": seeds, "curves": curves}
 
 
-def load_buffer_ablation(path=ABLATION_FILE) -> dict:
+def load_buffer_ablation(path=ABLATION_FILES["dqn_markov"]) -> dict:
     """Read an ablation written by ``benchmarks/train_dqn.py --ablation``; arrays as numpy."""
     path = Path(path)
     try:

@@ -1,36 +1,54 @@
-"""A trained Double DQN agent: checkpoints, the shipped agent and the ``"dqn"`` design method.
+"""Trained Double DQN agents: checkpoints, the shipped agents and the design methods.
 
 A checkpoint is a directory with
 
-* ``agent.pt`` -- the network as a ``state_dict`` of plain tensors
-  (``w1`` (1, 2, 48), ``b1`` (1, 1, 48), ``w2`` (1, 48, 101), ``b2`` (1, 1, 101)),
-  loaded with ``torch.load(..., weights_only=True)``: no pickled code runs;
-* ``config.json`` -- the :class:`~elastolab.dqn.training.DQNConfig`, the seed,
-  the training wall time and the reductions at the end of training;
+* ``weights.npz`` -- the network as plain float32 arrays ``w1`` (1, inputs, 48),
+  ``b1`` (1, 1, 48), ``w2`` (1, 48, 101), ``b2`` (1, 1, 101), read with
+  ``numpy.load(..., allow_pickle=False)``: no pickled code can run;
+* ``config.json`` -- the :class:`~elastolab.designs.dqn.config.DQNConfig`, the seed,
+  the sha256 of ``weights.npz`` (checked on every load), the training wall
+  time and how the network was chosen;
 * ``training_log.json`` -- one entry per validation during training.
+
+Loading and deploying an agent needs numpy only: the greedy policy is two
+matrix products (:mod:`elastolab.designs.dqn.policy`), torch is for training.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
 import json
+import zipfile
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
+from ..._output import atomic_directory, check_output
 from ...model.load import ElasticLoad
 from ...model.trajectory import Trajectory
-from .network import QNetwork
-from .smoothing import raw_profile, smooth
-from .training import DQNConfig, TrainingResult, greedy_corrections
-from .vector_env import VectorElasticHandling
+from .config import DQNConfig
+from .policy import PARAMETERS, checked_weights, greedy
+from .smoothing import raw_profile, smooth_corrections
+from .vector_env import VectorElasticHandling, rollout
 
-__all__ = ["Agent", "save", "load", "shipped_agent", "dqn_design", "SHIPPED"]
+__all__ = ["Agent", "METHOD_OBSERVATIONS", "DATA", "SHIPPED", "save", "load", "shipped_agent", "agent_for",
+           "WEIGHTS_FILE", "CONFIG_FILE", "LOG_FILE"]
 
-SHIPPED = resources.files("elastolab") / "data" / "dqn"
-"""Directory of the agent that ships with the package."""
+WEIGHTS_FILE, CONFIG_FILE, LOG_FILE = "weights.npz", "config.json", "training_log.json"
+FORMAT = "elastolab-dqn-checkpoint-1"
+
+METHOD_OBSERVATIONS = {"dqn": "error", "dqn_markov": "markov"}
+"""The observation each design method's agent uses."""
+
+DATA = {method: resources.files("elastolab") / "data" / method for method in METHOD_OBSERVATIONS}
+"""Shipped results of each design method (agent, ablation, logs), by method."""
+
+SHIPPED = {method: DATA[method] / "agent" for method in METHOD_OBSERVATIONS}
+"""Checkpoint directories of the agents that ship with the package, by design method
+(written by ``python -m elastolab train --method M --seed 0 --out elastolab/data/M/agent``)."""
 
 
 @dataclasses.dataclass
@@ -40,21 +58,28 @@ class Agent:
     Examples
     --------
     >>> from elastolab import rest_to_rest, TESTBED
-    >>> agent = shipped_agent()
+    >>> agent = shipped_agent("dqn")
     >>> agent.corrections(rest_to_rest(0.55, 0.4), TESTBED).shape
     (40,)
     """
 
-    network: QNetwork
+    weights: dict
     config: DQNConfig
     seed: int
     info: dict
 
+    @property
+    def method(self) -> str:
+        """The design method this agent's observation belongs to (``"dqn"`` or ``"dqn_markov"``)."""
+        return {v: k for k, v in METHOD_OBSERVATIONS.items()}[self.config.observation]
+
     def corrections(self, reference: Trajectory, load: ElasticLoad) -> np.ndarray:
         """The greedy corrections a_k in m, run in simulation with ``load``."""
-        envs = VectorElasticHandling(1, load, control_step=self.config.control_step,
-                                     settling_time=self.config.settling_time, reference=reference)
-        return greedy_corrections(self.network, envs)[0]
+        c = self.config
+        envs = VectorElasticHandling(1, load, control_step=c.control_step,
+                                     settling_time=c.settling_time, reference=reference,
+                                     **c.env_options)
+        return rollout(lambda obs: greedy(self.weights, obs[:, None, :])[:, 0], envs)[0]
 
     def raw_profile(self, reference: Trajectory, load: ElasticLoad) -> Trajectory:
         """p(t) = y_ref(t) + a_k (eq. 16): the step profile before smoothing."""
@@ -62,64 +87,113 @@ class Agent:
 
     def design(self, reference: Trajectory, load: ElasticLoad) -> Trajectory:
         """The smoothed degree-19 TCP profile for ``reference`` designed with ``load``."""
-        return smooth(self.raw_profile(reference, load), reference.start, reference.goal)
+        return smooth_corrections(reference, self.corrections(reference, load),
+                                  self.config.control_step, **self.config.smoothing)[0]
 
 
-def save(result: TrainingResult, directory, index: int = 0) -> Path:
-    """Write network ``index`` of ``result`` with its config, seed and log to ``directory``."""
-    import torch
+def save(result, directory, index: int = 0, force: bool = False) -> Path:
+    """Write network ``index`` of a TrainingResult with its config and log, atomically.
 
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
-    network = result.network.select(index)
-    torch.save({k: torch.from_numpy(v) for k, v in network.state_dict().items()},
-               directory / "agent.pt")
+    Everything is written into a temporary directory beside ``directory`` and
+    renamed into place at the end, so a reader sees a whole checkpoint or none.
+    """
+    path = check_output(directory, "directory", force)
+    weights = {name: np.ascontiguousarray(result.weights[name][index:index + 1], np.float32)
+               for name in PARAMETERS}
     log = [{k: (v[index] if isinstance(v, list) else v) for k, v in entry.items()}
            for entry in result.log]
-    last = log[-1] if log else {}
-    info = {"config": dataclasses.asdict(result.config), "seed": result.seeds[index],
-            "training_wall_time_s": result.wall_time,
-            "delivered": "best validated" if result.config.deliver_best else "last",
-            "final_smoothed_reduction": last.get("smoothed_reduction"),
-            "best_smoothed_reduction": last.get("best_smoothed_reduction")}
-    (directory / "config.json").write_text(json.dumps(info, indent=2) + "\n")
-    (directory / "training_log.json").write_text(json.dumps(log, indent=1) + "\n")
-    return directory
+    scores = [entry["validation_score"] for entry in log]
+    with atomic_directory(path) as staging:
+        np.savez(staging / WEIGHTS_FILE, **weights)
+        info = {
+            "format": FORMAT, "config": dataclasses.asdict(result.config),
+            "seed": int(result.seeds[index]),
+            "weights_sha256": _sha256(staging / WEIGHTS_FILE),
+            "training_wall_time_s": result.wall_time, "training_cpu_time_s": result.cpu_time,
+            "interrupted": result.interrupted,
+            "episodes_trained": log[-1]["episode"] if log else 0,
+            "delivered": ("best validation score" if result.config.deliver == "validated"
+                          else "last network"),
+            "best_validation_score": min(scores) if scores else None,
+        }
+        (staging / CONFIG_FILE).write_text(json.dumps(info, indent=2) + "\n")
+        (staging / LOG_FILE).write_text(json.dumps(log, indent=1) + "\n")
+    return path
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def load(directory) -> Agent:
-    """Read a checkpoint directory written by :func:`save`; damaged files raise ValueError."""
-    import torch
+    """Read a checkpoint directory written by :func:`save`; anything wrong raises ValueError.
 
+    Checked: both files exist, ``config.json`` is JSON with the keys ``seed``,
+    ``config`` and ``weights_sha256``, the weights file has that sha256 (no
+    damaged or swapped bytes), holds exactly w1, b1, w2, b2 with the shapes of
+    a 2-48-101 (or 3-48-101) network and finite values, and the settings are a
+    valid :class:`DQNConfig` whose observation matches the network's inputs.
+    """
     directory = Path(directory)
-    weights, config_file = directory / "agent.pt", directory / "config.json"
-    for path in (weights, config_file):
+    weights_file, config_file = directory / WEIGHTS_FILE, directory / CONFIG_FILE
+    for path in (config_file, weights_file):
         if not path.is_file():
             raise ValueError(f"checkpoint file {str(path)!r} does not exist")
     try:
-        state = torch.load(weights, map_location="cpu", weights_only=True)
-    except Exception as error:  # torch raises several types for damaged or unsafe files
-        raise ValueError(f"checkpoint {str(weights)!r} is not a weights-only state_dict: "
-                         f"{type(error).__name__}") from None
-    try:
         info = json.loads(config_file.read_text())
+    except (OSError, UnicodeDecodeError, ValueError) as error:
+        raise ValueError(f"checkpoint config {str(config_file)!r} is not valid JSON: "
+                         f"{error}") from None
+    if not isinstance(info, dict):
+        raise ValueError(f"checkpoint config {str(config_file)!r} must hold a JSON object")
+    for key in ("seed", "config", "weights_sha256"):
+        if key not in info:
+            raise ValueError(f"checkpoint config {str(config_file)!r} has no {key!r} key")
+    digest = _sha256(weights_file)
+    if digest != info["weights_sha256"]:
+        raise ValueError(f"checkpoint weights {str(weights_file)!r} do not match the sha256 in "
+                         f"{str(config_file)!r} (damaged or replaced): {digest} != "
+                         f"{info['weights_sha256']!r}")
+    try:
+        with np.load(weights_file, allow_pickle=False) as archive:
+            state = {name: archive[name] for name in archive.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as error:
+        raise ValueError(f"checkpoint weights {str(weights_file)!r} are not a numpy archive of "
+                         f"plain arrays: {error}") from None
+    weights = checked_weights(state, f"checkpoint weights {str(weights_file)!r}")
+    try:
         config = DQNConfig(**info["config"])
-    except (ValueError, KeyError, TypeError) as error:
+        seed = int(info["seed"])
+    except (TypeError, ValueError) as error:
         raise ValueError(f"checkpoint config {str(config_file)!r} is invalid: {error}") from None
-    if isinstance(state, dict):
-        state = {k: v.numpy() if hasattr(v, "numpy") else v for k, v in state.items()}
-    network = QNetwork.from_state_dict(state)
-    if network.count != 1:
-        raise ValueError(f"checkpoint {str(weights)!r} must hold one network; got {network.count}")
-    return Agent(network, config, int(info["seed"]), info)
+    inputs = VectorElasticHandling(1, **config.env_options).observation_size
+    if weights["w1"].shape != (1, inputs, weights["w1"].shape[2]):
+        raise ValueError(f"checkpoint weights {str(weights_file)!r} must hold one network with "
+                         f"{inputs} inputs (observation {config.observation!r}); got w1 of "
+                         f"shape {weights['w1'].shape}")
+    return Agent(weights, config, seed, info)
 
 
-@functools.lru_cache(maxsize=1)
-def shipped_agent() -> Agent:
-    """The agent that ships with elastolab (trained by ``python -m elastolab train``)."""
-    return load(SHIPPED)
+@functools.lru_cache(maxsize=None)
+def shipped_agent(method: str = "dqn") -> Agent:
+    """The agent of design method ``method`` that ships with elastolab (see its config.json)."""
+    if method not in SHIPPED:
+        raise ValueError(f"method must be one of {', '.join(map(repr, SHIPPED))}; got {method!r}")
+    return load(SHIPPED[method])
 
 
-def dqn_design(reference: Trajectory, load: ElasticLoad) -> Trajectory:
-    """Design method ``"dqn"``: the shipped agent's smoothed profile for ``reference``."""
-    return shipped_agent().design(reference, load)
+def agent_for(method: str, directory, option: str = "--agent") -> Agent:
+    """The agent in ``directory`` for design method ``method``; ValueError naming ``option``.
+
+    The agent's observation must be the method's (``"dqn"``: eq. 17, ``"dqn_markov"``: + y_ref'').
+    """
+    if method not in METHOD_OBSERVATIONS:
+        raise ValueError(f"{option} needs --method dqn or dqn_markov; got --method {method!r}")
+    try:
+        agent = load(directory)
+    except ValueError as error:
+        raise ValueError(f"{option} {str(directory)!r}: {error}") from None
+    if agent.method != method:
+        raise ValueError(f"{option} {str(directory)!r} holds a {agent.method!r} agent "
+                         f"(observation {agent.config.observation!r}); --method is {method!r}")
+    return agent

@@ -1,11 +1,15 @@
-"""The Gymnasium environment of the paper's Double DQN (sections 3.2 and 4)."""
+"""The Gymnasium environment of the paper's Double DQN (sections 3.2 and 4).
+
+``import elastolab`` registers it with Gymnasium as ``"elastolab/ElasticHandling-v0"``.
+"""
 
 from __future__ import annotations
 
-import numpy as np
 import gymnasium as gym
+import numpy as np
 from gymnasium import spaces
 
+from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
 from ...model.trajectory import Trajectory
 from .dynamics import ACTIONS
@@ -29,7 +33,7 @@ class ElasticHandlingEnv(gym.Env):
     The motion is simulated exactly (no integrator): the reference response
     comes from :class:`elastolab.ExactSolution`, the held corrections from
     the zero-order-hold discretisation of eq. (8)
-    (:class:`elastolab.dqn.dynamics.CorrectionDynamics`).
+    (:class:`elastolab.designs.dqn.dynamics.CorrectionDynamics`).
 
     ## Action Space
 
@@ -45,9 +49,14 @@ class ElasticHandlingEnv(gym.Env):
     |-----|-------------------------|----------|
     | 0   | e  = y_ref - y          | 2 mm     |
     | 1   | e' = y_ref' - y'        | 0.05 m/s |
+    | 2   | y_ref'' (``observation="markov"`` only) | 20 m/s^2 |
 
-    These units make both entries of order one where a good policy keeps
+    These units make the entries of order one where a good policy keeps
     them (a few mm and a few cm/s); the plain reference reaches about 9 and 16.
+    With `observation="markov"` (a departure from eq. 17) the third entry is
+    the reference's acceleration over the coming control step: the error
+    obeys m e'' + d e' + c e = m y_ref'' - c a - d a', so without it the
+    observation hides what drives the error.
 
     ## Rewards
 
@@ -60,19 +69,27 @@ class ElasticHandlingEnv(gym.Env):
 
     ## Starting State
 
-    TCP and object at rest at the start of the reference (e = e' = 0).
-    There is no randomness: the episode is deterministic.
+    By default TCP and object at rest at the start of the reference
+    (e = e' = 0), and the episode is deterministic.  With `initial_error`
+    and `initial_rate` > 0 the object starts with e and e' drawn uniformly
+    from [-initial_error, initial_error] x [-initial_rate, initial_rate]
+    (from the generator that `reset(seed=...)` seeds).
 
     ## Episode End
 
     The episode terminates after T / control_step decisions (40 by
     default), at the arrival time T.  There is no truncation.
 
+    ## Rendering
+
+    `render_mode=None` (default) or `"rgb_array"`: `render()` returns a
+    64 x 320 RGB image of the track with the TCP (grey) and the object (blue).
+
     ## Arguments
 
     ```python
     import gymnasium as gym
-    import elastolab.dqn  # registers the environment
+    import elastolab  # registers the environment
     env = gym.make("elastolab/ElasticHandling-v0", duration=0.4, distance=0.55)
     ```
 
@@ -86,6 +103,10 @@ class ElasticHandlingEnv(gym.Env):
       (default 0.2), a multiple of `control_step`.
     * `reference`: a :class:`elastolab.Trajectory` to use instead of the
       degree-9 reference (then `duration` and `distance` are ignored).
+    * `observation`: `"error"` (eq. 17, default) or `"markov"`.
+    * `initial_error`, `initial_rate`: half-widths of the random start (m, m/s).
+    * `units`: units of e (m) and e' (m/s) in the observation (default 2 mm, 0.05 m/s).
+    * `render_mode`: `None` or `"rgb_array"`.
 
     Bad values raise `ValueError` naming the argument.
 
@@ -101,28 +122,62 @@ class ElasticHandlingEnv(gym.Env):
     (dtype('float32'), 101)
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 
     def __init__(self, load: ElasticLoad = TESTBED, duration: float = 0.4, distance: float = 0.55,
                  control_step: float = 0.01, settling_time: float = 0.2,
-                 reference: Trajectory | None = None):
+                 reference: Trajectory | None = None, observation: str = "error",
+                 initial_error: float = 0.0, initial_rate: float = 0.0,
+                 units=(0.002, 0.05), render_mode: str | None = None):
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or 'rgb_array'; got {render_mode!r}")
+        self.render_mode = render_mode
         self._episode = VectorElasticHandling(1, load, duration, distance, control_step,
-                                              settling_time, reference)
+                                              settling_time, reference, observation, units)
+        self._half_widths = np.array([check.non_negative("initial_error", initial_error, "m"),
+                                      check.non_negative("initial_rate", initial_rate, "m/s")])
         self.action_space = spaces.Discrete(ACTIONS.size)
-        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(2,), dtype=np.float32)
+        size = self._episode.observation_size
+        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(size,), dtype=np.float32)
+        self._obs = np.zeros(size)
 
     @property
     def model(self):
-        """The exact discrete-time model (:class:`~elastolab.dqn.dynamics.CorrectionDynamics`)."""
+        """The exact discrete-time model (:class:`~elastolab.designs.dqn.dynamics.CorrectionDynamics`)."""
         return self._episode.model
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
-        return self._episode.reset()[0].astype(np.float32), {}
+        errors = None
+        if self._half_widths.any():
+            errors = self.np_random.uniform(-1.0, 1.0, 2) * self._half_widths
+        self._obs = self._episode.reset(errors)[0]
+        return self._obs.astype(np.float32), {}
 
     def step(self, action):
         if not self.action_space.contains(action):
             raise ValueError(f"action must be an integer in 0..{ACTIONS.size - 1}; got {action!r}")
         obs, reward, done = self._episode.step(np.array([int(action)]))
-        info = {"correction": float(ACTIONS[int(action)]), "time": float(self.model.times[self._episode.k])}
-        return obs[0].astype(np.float32), float(reward[0]), bool(done), False, info
+        self._obs = obs[0]
+        info = {"correction": float(ACTIONS[int(action)]),
+                "time": float(self.model.times[self._episode.k])}
+        return self._obs.astype(np.float32), float(reward[0]), bool(done), False, info
+
+    def render(self):
+        """A 64 x 320 RGB image (uint8) of TCP and object on the track, or None."""
+        if self.render_mode is None:
+            return None
+        model, k = self.model, self._episode.k
+        goal, start = model.reference.goal, model.reference.start
+        target = float(model.reference(model.times[k]))
+        tcp = target + float(self._episode.correction[0])
+        obj = target - float(self._obs[0]) * self._episode.units[0]  # y = y_ref - e
+        image = np.full((64, 320, 3), 255, np.uint8)
+        image[40:42, 10:310] = 180  # the track
+
+        def column(x):
+            return int(np.clip(10 + 300 * (x - start) / ((goal - start) or 1.0), 4, 315))
+
+        image[20:40, column(tcp) - 4:column(tcp) + 4] = (97, 97, 97)
+        image[44:60, column(obj) - 4:column(obj) + 4] = (0, 114, 178)
+        return image

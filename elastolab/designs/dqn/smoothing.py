@@ -4,19 +4,28 @@ The agent's profile p(t) = y_ref(t) + a_k (eq. 16) jumps at every control
 step.  The paper fits "a polynomial of degree 19" to it.  An unconstrained
 fit does not start or stop at rest, so the fit here is constrained:
 
-    P(s) = p_0 + (p_T - p_0) beta(s) + s^3 (1 - s)^3 r(s),    s = t / T,
+    P(s) = p_0 + (p_T - p_0) beta(s) + s^(q+1) (1 - s)^(q+1) r(s),    s = t / T,
 
-with beta the degree-5 rest-to-rest shape and r any polynomial of degree 13.
-Every such P has P = start, P' = P'' = 0 at t = 0 and P = goal, P' = P'' = 0
-at T, whatever r is (pinned derivatives 0..2 at both ends): the TCP starts and
-arrives at rest (position, velocity) and without a step in acceleration, so
-the robot needs no infinite jerk and the residual window starts with the TCP
-truly holding the goal.  Derivatives 3 and 4, which the reference also pins,
-are left free: pinning them removes four of the 14 free coefficients and
-costs accuracy of the fit.  r minimises the exact L2 error
-int_0^T (P - p)^2 dt (Gauss-Legendre quadrature on every control step,
-exact for these polynomials): an equality-constrained least-squares fit
-solved in the null space of the constraints.
+with beta the degree-(2q + 1) rest-to-rest shape and r any polynomial of
+degree 19 - 2 (q + 1).  Every such P starts and ends at rest with its
+derivatives 1..q zero (``pinned`` = q, 2 by default: position, velocity and
+acceleration), whatever r is.  r minimises
+
+    int_0^T (P - p)^2 dt  +  jerk_weight * int_0^T (P''')^2 dt,
+
+the exact L2 error (Gauss-Legendre quadrature on every piece, exact for these
+polynomials) plus an optional penalty on the TCP jerk (``jerk_weight`` in
+s^6; ``(1 / jerk_weight)^(1/6)`` is the angular frequency above which the
+penalty outweighs the fit).  It is a linear least-squares problem, solved
+once for a whole batch of profiles.
+
+Why not pin derivatives 3 and 4 as the paper's references are pinned?  The
+course measured it (``tests/test_dqn_physics.py``): even
+the exact FBC damping correction, fitted with pins up to order 4, leaves
+0.33 m/s^2 at T = 0.4 s and 2.6 m/s^2 at 0.6 s (solid: 0.13), because the
+ideal correction (m/c) y_ref'' has a jerk at both ends that such a fit must
+remove.  The jerk penalty keeps derivatives 0..2 pinned and damps the
+high-frequency content instead.
 """
 
 from __future__ import annotations
@@ -25,15 +34,17 @@ import math
 
 import numpy as np
 from numpy.polynomial import legendre, polynomial
+from scipy.linalg import solve_triangular
 
 from ... import _validation as check
 from ...model.simulator import ExactSolution
 from ...model.trajectory import Trajectory, rest_to_rest_shape
 
-__all__ = ["raw_profile", "deployed", "raw_residual", "smooth"]
+__all__ = ["raw_profile", "deployed", "raw_residual", "smooth", "smooth_corrections",
+           "CorrectionFit", "DEGREE"]
 
-PINNED = 2
-"""Derivatives 0..PINNED of the smoothed profile are pinned to rest at both ends."""
+DEGREE = 19
+"""The paper's degree of the smoothing polynomial."""
 
 
 def raw_profile(reference: Trajectory, corrections, control_step: float) -> Trajectory:
@@ -50,18 +61,24 @@ def raw_profile(reference: Trajectory, corrections, control_step: float) -> Traj
     (40, 0.01)
     """
     corrections = np.asarray(corrections, dtype=float)
-    h = check.positive("control_step", control_step, "s")
-    breakpoints = reference.start_time + h * np.arange(corrections.size + 1)
-    if corrections.ndim != 1 or not np.isclose(breakpoints[-1], reference.duration):
-        raise ValueError(
-            f"corrections must hold one value per control step ({reference.duration / h:g}); "
-            f"got shape {corrections.shape}"
-        )
-    breakpoints[-1] = reference.duration
+    breakpoints = _step_breakpoints(reference, corrections.shape, control_step)
     fine = reference.refined(breakpoints)
     coefficients = fine.coefficients.copy()
     coefficients[:, 0] += corrections
     return Trajectory(fine.breakpoints, coefficients, name="dqn raw")
+
+
+def _step_breakpoints(reference: Trajectory, shape, control_step: float) -> np.ndarray:
+    h = check.positive("control_step", control_step, "s")
+    steps = shape[-1] if len(shape) else 0
+    breakpoints = reference.start_time + h * np.arange(steps + 1)
+    if len(shape) not in (1, 2) or not np.isclose(breakpoints[-1], reference.duration):
+        raise ValueError(
+            f"corrections must hold one value per control step "
+            f"({(reference.duration - reference.start_time) / h:g}); got shape {tuple(shape)}"
+        )
+    breakpoints[-1] = reference.duration
+    return breakpoints
 
 
 def raw_residual(profiles, reference: Trajectory, plant, window: float = 1.0) -> np.ndarray:
@@ -90,8 +107,9 @@ def deployed(profile: Trajectory, reference: Trajectory, hold: float = 1.0) -> T
     return Trajectory(breakpoints, coefficients, profile.name)
 
 
-def smooth(profile: Trajectory, start: float, goal: float, degree: int = 19) -> Trajectory:
-    """The degree-``degree`` polynomial closest to ``profile`` in L2 that starts and ends at rest.
+def smooth(profile: Trajectory, start: float, goal: float, degree: int = DEGREE,
+           pinned: int = 2, jerk_weight: float = 0.0) -> Trajectory:
+    """The degree-``degree`` polynomial closest to ``profile`` that starts and ends at rest.
 
     Parameters
     ----------
@@ -100,14 +118,17 @@ def smooth(profile: Trajectory, start: float, goal: float, degree: int = 19) -> 
     start, goal : float
         TCP position in m at t = 0 and at T (the reference's start and goal).
     degree : int, optional
-        Polynomial degree, >= 2 PINNED + 1 (the paper: 19).
+        Polynomial degree, >= 2 ``pinned`` + 1 (the paper: 19).
+    pinned : int, optional
+        Derivatives 1..``pinned`` are zero at both ends (default 2).
+    jerk_weight : float, optional
+        Weight in s^6 of int (P''')^2 dt added to the L2 error (default 0).
 
     Returns
     -------
     Trajectory
         The polynomial on [0, T] (stored as 8 Taylor pieces of the same
-        polynomial) with P, P', P'' equal to (start, 0, 0) at 0 and
-        (goal, 0, 0) at T.
+        polynomial) with P = start, goal at 0, T and the pinned derivatives 0.
 
     Examples
     --------
@@ -118,29 +139,129 @@ def smooth(profile: Trajectory, start: float, goal: float, degree: int = 19) -> 
     >>> float(np.abs(p(t) - ref(t)).max()) < 1e-12   # the reference is already such a polynomial
     True
     """
-    degree = check.integer_at_least("degree", degree, 2 * PINNED + 1)
-    start, goal = check.finite("start", start, "m"), check.finite("goal", goal, "m")
-    t0, duration = profile.start_time, profile.duration - profile.start_time
-    free = degree - 2 * (PINNED + 1)  # degree of r
-    # Everything in shifted Legendre series in s (well conditioned; power-basis coefficients
-    # of a degree-19 fit reach 1e9 and lose the end conditions to round-off).
-    x = legendre.Legendre([0.5, 0.5])  # s = (x + 1) / 2 on the Legendre interval x in [-1, 1]
-    window = (x * (1 - x)) ** (PINNED + 1)  # s^3 (1 - s)^3 as a Legendre series in x
-    beta = polynomial.Polynomial(rest_to_rest_shape(2 * PINNED + 1))
-    rest = start + (goal - start) * beta(x)
-    basis = [window * legendre.Legendre.basis(j) for j in range(free + 1)]
-    # Exact quadrature of int (P - p)^2 over every piece of the profile.
-    nodes, weights = legendre.leggauss((degree + profile.degree) // 2 + 1)
-    b = profile.breakpoints
-    t = (b[:-1, None] + 0.5 * (nodes[None, :] + 1.0) * np.diff(b)[:, None]).ravel()
-    w = (0.5 * weights[None, :] * np.diff(b)[:, None]).ravel()
-    xi = 2.0 * (t - t0) / duration - 1.0
-    design_matrix = np.stack([f(xi) for f in basis], axis=1)
-    target = profile(np.minimum(t, np.nextafter(profile.duration, -np.inf))) - rest(xi)
-    root = np.sqrt(w)
-    r, *_ = np.linalg.lstsq(design_matrix * root[:, None], target * root, rcond=None)
-    fit = rest + sum(coefficient * f for coefficient, f in zip(r, basis))
-    return _as_trajectory(fit, t0, duration, degree)
+    fit = _Fit(profile.start_time, profile.duration, profile.breakpoints, profile.degree,
+               degree, pinned, jerk_weight, start, goal)
+    samples = profile(np.minimum(fit.t, np.nextafter(profile.duration, -np.inf)))
+    return fit.trajectories(fit.coefficients(samples[:, None]))[0]
+
+
+def smooth_corrections(reference: Trajectory, corrections, control_step: float,
+                       degree: int = DEGREE, pinned: int = 2,
+                       jerk_weight: float = 0.0) -> list[Trajectory]:
+    """``smooth(raw_profile(reference, a, control_step), ...)`` for every row a of ``corrections``.
+
+    One least-squares solve for the whole batch (``corrections`` (N, K) or (K,), in m).
+
+    Examples
+    --------
+    >>> from elastolab import rest_to_rest
+    >>> ref = rest_to_rest(0.55, 0.4)
+    >>> a = np.random.default_rng(0).choice([-0.003, 0.003], (2, 40))
+    >>> one = smooth(raw_profile(ref, a[1], 0.01), 0.0, 0.55)
+    >>> both = smooth_corrections(ref, a, 0.01)
+    >>> t = np.linspace(0.0, 0.4, 5)
+    >>> bool(np.allclose(both[1](t), one(t), atol=1e-12))
+    True
+    """
+    fit = CorrectionFit(reference, control_step, degree, pinned, jerk_weight)
+    return fit.trajectories(fit.correction_coefficients(corrections))
+
+
+class _Fit:
+    """The constrained least-squares fit on one quadrature grid (see the module docstring).
+
+    The fit is P = rest + sum_j r_j basis_j; :meth:`coefficients` gives r for
+    sampled profiles, :meth:`trajectories` turns r into trajectories.
+    """
+
+    def __init__(self, t0, t1, breakpoints, profile_degree, degree, pinned, jerk_weight, start,
+                 goal):
+        self.pinned = check.integer_at_least("pinned", pinned, 0)
+        self.degree = check.integer_at_least("degree", degree, 2 * self.pinned + 1)
+        jerk_weight = check.non_negative("jerk_weight", jerk_weight, "s^6")
+        start, goal = check.finite("start", start, "m"), check.finite("goal", goal, "m")
+        self.t0, self.duration = t0, t1 - t0
+        # Shifted Legendre series in s (well conditioned; power-basis coefficients of a
+        # degree-19 fit reach 1e9 and lose the end conditions to round-off).
+        x = legendre.Legendre([0.5, 0.5])  # s = (x + 1) / 2 on the Legendre interval x in [-1, 1]
+        window = (x * (1 - x)) ** (self.pinned + 1)
+        beta = polynomial.Polynomial(rest_to_rest_shape(2 * self.pinned + 1))
+        self.rest = start + (goal - start) * beta(x)
+        free = self.degree - 2 * (self.pinned + 1)
+        self.basis = [window * legendre.Legendre.basis(j) for j in range(free + 1)]
+        nodes, weights = legendre.leggauss((self.degree + profile_degree) // 2 + 1)
+        b = np.asarray(breakpoints, dtype=float)
+        self.t = (b[:-1, None] + 0.5 * (nodes[None, :] + 1.0) * np.diff(b)[:, None]).ravel()
+        xi = 2.0 * (self.t - t0) / self.duration - 1.0
+        self.root = np.sqrt((0.5 * weights[None, :] * np.diff(b)[:, None]).ravel())
+        matrix = np.stack([f(xi) for f in self.basis], 1) * self.root[:, None]
+        self.offset = self.rest(xi) * self.root
+        self.rest_jerk = np.zeros(0)
+        if jerk_weight > 0.0:  # int (P''')^2 dt by Gauss-Legendre in x, exact for degree <= 2n - 1
+            xj, wj = legendre.leggauss(self.degree)
+            root = (np.sqrt(wj * self.duration / 2.0) * (2.0 / self.duration) ** 3
+                    * math.sqrt(jerk_weight))
+            jerk_rows = np.stack([f.deriv(3)(xj) for f in self.basis], 1) * root[:, None]
+            matrix = np.vstack([matrix, jerk_rows])
+            self.rest_jerk = self.rest.deriv(3)(xj) * root
+        q, r = np.linalg.qr(matrix)  # least squares: r = solve @ target
+        self.solve = solve_triangular(r, q.T)
+
+    def coefficients(self, samples: np.ndarray) -> np.ndarray:
+        """r (N, basis) of the fits of sampled profiles ``samples`` (len(t), N)."""
+        target = samples * self.root[:, None] - self.offset[:, None]
+        jerk = np.broadcast_to(-self.rest_jerk[:, None], (self.rest_jerk.size, target.shape[1]))
+        return (self.solve @ np.vstack([target, jerk])).T
+
+    def trajectories(self, coefficients: np.ndarray) -> list[Trajectory]:
+        """The fits with coefficients r (N, basis) as N trajectories."""
+        return [_as_trajectory(self.rest + sum(c * f for c, f in zip(row, self.basis)),
+                               self.t0, self.duration, self.degree) for row in coefficients]
+
+
+class CorrectionFit(_Fit):
+    """The smoothing of step profiles p = y_ref + a_k on one reference, as a linear map.
+
+    ``correction_coefficients(a)`` is affine in the corrections a (N, K):
+    what :class:`~elastolab.designs.dqn.validation.ResidualMap` exploits.
+
+    Examples
+    --------
+    >>> from elastolab import rest_to_rest
+    >>> fit = CorrectionFit(rest_to_rest(0.55, 0.4), 0.01)
+    >>> fit.correction_coefficients(np.zeros((3, 40))).shape    # 14 free coefficients
+    (3, 14)
+    """
+
+    def __init__(self, reference: Trajectory, control_step: float, degree: int = DEGREE,
+                 pinned: int = 2, jerk_weight: float = 0.0):
+        steps = round((reference.duration - reference.start_time) / control_step)
+        self.breakpoints = _step_breakpoints(reference, (steps,), control_step)
+        super().__init__(reference.start_time, reference.duration, self.breakpoints,
+                         reference.degree, degree, pinned, jerk_weight, reference.start,
+                         reference.goal)
+        self.steps = steps
+        self.step_of_sample = np.searchsorted(self.breakpoints, self.t, side="right") - 1
+        self.reference_samples = reference(self.t)
+
+    def correction_coefficients(self, corrections) -> np.ndarray:
+        """r (N, basis) of the smoothed profiles of corrections (N, K) or (K,), in m."""
+        corrections = np.atleast_2d(np.asarray(corrections, dtype=float))
+        _step_breakpoints_match(corrections, self.steps)
+        samples = self.reference_samples[:, None] + corrections.T[self.step_of_sample]
+        return self.coefficients(samples)
+
+    def basis_trajectories(self) -> list[Trajectory]:
+        """[rest, basis_0, basis_1, ...] as trajectories: every fit is rest + sum_j r_j basis_j."""
+        zero = legendre.Legendre([0.0])
+        return [_as_trajectory(f, self.t0, self.duration, self.degree)
+                for f in [self.rest] + [zero + f for f in self.basis]]
+
+
+def _step_breakpoints_match(corrections: np.ndarray, steps: int) -> None:
+    if corrections.ndim != 2 or corrections.shape[1] != steps:
+        raise ValueError(f"corrections must hold one value per control step ({steps}); "
+                         f"got shape {corrections.shape}")
 
 
 def _as_trajectory(series: legendre.Legendre, t0: float, duration: float, degree: int,
@@ -153,7 +274,8 @@ def _as_trajectory(series: legendre.Legendre, t0: float, duration: float, degree
     breakpoints = t0 + duration * np.linspace(0.0, 1.0, pieces + 1)
     left = np.linspace(-1.0, 1.0, pieces + 1)[:-1]
     step = 2.0 / pieces
-    coefficients = np.stack(
-        [series.deriv(j)(left) * step**j / math.factorial(j) if j else series(left)
-         for j in range(degree + 1)], axis=1)
-    return Trajectory(breakpoints, coefficients, name="dqn")
+    columns = []
+    for j in range(degree + 1):  # Taylor coefficient j of every piece: f^(j)(left) step^j / j!
+        columns.append(series(left) * step**j / math.factorial(j))
+        series = series.deriv()
+    return Trajectory(breakpoints, np.stack(columns, axis=1), name="dqn")

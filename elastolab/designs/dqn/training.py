@@ -1,138 +1,54 @@
-"""Double DQN training (paper sec. 2.2, eq. 6, Table 1), readable top to bottom.
+"""Double DQN training in torch (paper sec. 2.2, eqs. 4-6), readable top to bottom.
 
-Two named configurations:
+:func:`train` runs one independent Double DQN per seed, all seeds as one
+batched :class:`~elastolab.designs.dqn.network.QNetwork`:
 
-* :data:`TABLE1` -- the paper's hyper-parameters: lr 1e-3, gamma 0.99, replay
-  buffer 1e6, minibatch 128, target copy every N = 30 gradient steps, and
-  "exploration decay 0.0036" read as eps = max(0.01, exp(-0.0036 episode)),
-  uniform random exploration, one gradient step per environment step, the
-  last network delivered.
-* :data:`RECIPE` -- the same network, eq. (6) target, replay and reward (and the
-  same environment, whose observation units suit both), plus
+1. collect one episode in every environment copy with eps-greedy actions;
+2. after every environment step, sample minibatches from the replay buffer
+   and take gradient steps on (Q(S, A) - U)^2 (or its Huber form), U the
+   Double DQN target of eq. (6), with ``torch.optim.Adam``; copy the online
+   network into the target network every N gradient steps;
+3. every ``validate_every`` episodes, roll out the greedy policy on the
+   held-out validation cases (:mod:`.validation`) and keep the best network.
 
-  1. validation of the greedy policy *after smoothing* every 10 episodes,
-     delivering the best checkpoint by that score (smoothing-aware scoring);
-  2. exploration local to the greedy action (a random action within +-10
-     indices, +-6 mm, of the greedy one, with probability eps >= 0.1)
-     instead of anywhere in +-3 cm;
-  3. a short horizon: gamma = 0.8 with 3-step returns;
-  4. 8 episodes in lock step per gradient-step stream (data is cheap,
-     gradient steps are not), Adam step size 5e-4 decaying to 5e-5, target
-     copy every 100 gradient steps;
-  5. a replay buffer of only 5,000 transitions (the last ~16 rounds of 8
-     episodes) instead of 1e6.  This is what made training stable.  The
-     observation (e, e') does not contain the time, and the unobserved
-     reference acceleration drives e'' (m e'' + d e' + c e = m y_ref'' - c a
-     - d a'), so Q(s, a) is an average over the moments at which the policy
-     visits s.  Old transitions were collected by other policies, which
-     visit s at other moments: fitted together with new ones, they give
-     targets that fit no policy.  ``benchmarks/train_dqn.py --ablation``
-     measures it (chapter 3 shows the shipped result).
-
-All seed sources (python ``random``, numpy, the network initialisation, the
-exploration and replay generators) derive from the seed, so a run is
-reproducible bit for bit.
+Everything random derives from the seed (network initialisation, initial
+errors, exploration, replay sampling), and torch runs on one thread, so a
+run is reproducible bit for bit.  Ctrl-C ends training early: :func:`train`
+returns what it has (``result.interrupted``), the best validated network
+included.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import math
-import random
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+import torch
 
 from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
-from ...model.simulator import ExactSolution
-from ...model.trajectory import rest_to_rest
+from .config import DQN, DQNConfig
 from .dynamics import ACTIONS
-from .network import Adam, QNetwork, double_dqn_target
-from .smoothing import raw_profile, raw_residual, smooth
+from .network import QNetwork, double_dqn_target
+from .policy import greedy
+from .validation import Validator, residual_map, validation_cases
 from .vector_env import VectorElasticHandling, rollout
 
-__all__ = ["DQNConfig", "TABLE1", "RECIPE", "CONFIGS", "TrainingResult", "train", "evaluate",
-           "score_corrections", "greedy_corrections"]
+__all__ = ["TrainingResult", "train", "ReplayBuffer", "n_step_transitions", "td_loss",
+           "TORCH_THREADS"]
 
-
-@dataclass(frozen=True)
-class DQNConfig:
-    """Every setting of a training run (units: s, m; counts are integers)."""
-
-    name: str = "table1"
-    episodes: int = 1500                 # episodes per environment copy
-    learning_rate: float = 1e-3          # alpha, eq. (4)
-    final_learning_rate: float | None = None  # linear decay to this value (None: constant)
-    gamma: float = 0.99                  # discount, eqs. (2)-(6)
-    buffer_size: int = 1_000_000         # N_B
-    batch_size: int = 128
-    target_update: int = 30              # N: gradient steps between target copies
-    exploration_decay: float = 0.0036    # eps = max(eps_min, exp(-decay * episode))
-    exploration_min: float = 0.01
-    exploration_radius: int = 100        # random action uniform within +-radius of the greedy
-                                         # index (100: uniform over all actions)
-    envs: int = 1                        # episodes run in lock step per seed
-    updates_per_step: int = 1            # gradient steps per (lock-step) environment step
-    n_step: int = 1                      # n of the n-step return
-    learning_starts: int = 1000          # transitions in the buffer before learning
-    validate_every: int = 10             # episodes between greedy validations
-    deliver_best: bool = False           # deliver the best validated network (else the last)
-    duration: float = 0.4                # motion time T of the training reference
-    distance: float = 0.55
-    control_step: float = 0.01
-    settling_time: float = 0.2
-
-    def __post_init__(self):
-        for name in ("episodes", "buffer_size", "batch_size", "target_update", "envs",
-                     "updates_per_step", "n_step", "validate_every"):
-            check.integer_at_least(name, getattr(self, name), 1)
-        check.integer_at_least("learning_starts", self.learning_starts, 0)
-        check.integer_at_least("exploration_radius", self.exploration_radius, 1)
-        check.positive("learning_rate", self.learning_rate)
-        check.non_negative("exploration_decay", self.exploration_decay)
-        if not 0.0 <= self.gamma < 1.0:
-            raise ValueError(f"gamma must be in [0, 1); got {self.gamma!r}")
-        if not 0.0 <= self.exploration_min <= 1.0:
-            raise ValueError(f"exploration_min must be in [0, 1]; got {self.exploration_min!r}")
-
-    def epsilon(self, episode: int) -> float:
-        """Exploration probability in ``episode`` (0-based)."""
-        return max(self.exploration_min, math.exp(-self.exploration_decay * episode))
-
-    def learning_rate_at(self, episode: int) -> float:
-        """Adam step size in ``episode``: constant, or linear to ``final_learning_rate``."""
-        if self.final_learning_rate is None:
-            return self.learning_rate
-        fraction = episode / max(1, self.episodes - 1)
-        return self.learning_rate + fraction * (self.final_learning_rate - self.learning_rate)
-
-    def replace(self, **changes) -> "DQNConfig":
-        return dataclasses.replace(self, **changes)
-
-
-TABLE1 = DQNConfig()
-"""The paper's Table 1 (see the module docstring for how 'decay' is read)."""
-
-RECIPE = DQNConfig(
-    name="recipe", episodes=800, learning_rate=5e-4, final_learning_rate=5e-5, gamma=0.8,
-    n_step=3, exploration_decay=0.01, exploration_min=0.1, exploration_radius=10, envs=8,
-    target_update=100, validate_every=10, deliver_best=True, buffer_size=5000,
-)
-"""The course's recipe for >= 90 % after smoothing (see the module docstring).
-
-``benchmarks/train_dqn.py --goal`` prints what it reaches per seed."""
-
-CONFIGS = {"table1": TABLE1, "recipe": RECIPE}
+TORCH_THREADS = 1
+"""Threads torch uses while training: a 2-48-101 network is too small to share
+(``benchmarks/train_dqn.py --threads`` measures 1 against 2)."""
 
 
 class ReplayBuffer:
     """Uniform experience replay of n-step transitions, one ring buffer per seed."""
 
-    def __init__(self, seeds: int, capacity: int):
-        self.obs = np.zeros((seeds, capacity, 2), np.float32)
-        self.next_obs = np.zeros((seeds, capacity, 2), np.float32)
+    def __init__(self, seeds: int, capacity: int, obs_size: int):
+        self.obs = np.zeros((seeds, capacity, obs_size), np.float32)
+        self.next_obs = np.zeros((seeds, capacity, obs_size), np.float32)
         self.action = np.zeros((seeds, capacity), np.int64)
         self.ret = np.zeros((seeds, capacity), np.float32)
         self.discount = np.zeros((seeds, capacity), np.float32)
@@ -149,16 +65,17 @@ class ReplayBuffer:
         self.size = min(self.capacity, self.size + n)
 
     def sample(self, rngs, batch: int):
+        """A minibatch per seed, as torch tensors (seeds, batch, ...)."""
         idx = np.stack([rng.integers(0, self.size, batch) for rng in rngs])
         rows = np.arange(len(rngs))[:, None]
-        return (self.obs[rows, idx], self.action[rows, idx], self.ret[rows, idx],
-                self.next_obs[rows, idx], self.discount[rows, idx])
+        return tuple(torch.from_numpy(a[rows, idx]) for a in
+                     (self.obs, self.action, self.ret, self.next_obs, self.discount))
 
 
 def n_step_transitions(obs, actions, rewards, gamma: float, n: int):
     """(S_t, A_t, G_t^(n), S_{t+n}, gamma^n or 0 if terminal) for whole episodes.
 
-    ``obs`` (seeds, envs, K + 1, 2), ``actions`` and ``rewards`` (seeds, envs, K).
+    ``obs`` (seeds, envs, K + 1, size), ``actions`` and ``rewards`` (seeds, envs, K).
     """
     steps = actions.shape[-1]
     ret = np.zeros(rewards.shape)
@@ -166,6 +83,7 @@ def n_step_transitions(obs, actions, rewards, gamma: float, n: int):
         ret[..., : steps - i] += gamma**i * rewards[..., i:]
     last = np.minimum(np.arange(steps) + n, steps)
     discount = np.where(np.arange(steps) + n < steps, gamma**n, 0.0)
+
     def flat(x):  # (seeds, envs, K, ...) -> (seeds, envs * K, ...)
         return x.reshape(x.shape[0], -1, *x.shape[3:])
 
@@ -173,160 +91,162 @@ def n_step_transitions(obs, actions, rewards, gamma: float, n: int):
             flat(np.broadcast_to(discount, ret.shape)))
 
 
-def greedy_corrections(network: QNetwork, envs: VectorElasticHandling) -> np.ndarray:
-    """Corrections a_k (count, K) in m of the greedy policy of every network (one env each)."""
-    return rollout(lambda obs: network(obs.astype(np.float32)[:, None, :])[:, 0].argmax(axis=-1),
-                   envs)
-
-
-def evaluate(network: QNetwork, load: ElasticLoad = TESTBED, duration: float = 0.4,
-             distance: float = 0.55, control_step: float = 0.01, settling_time: float = 0.2,
-             window: float = 1.0) -> dict:
-    """Raw and smoothed residual and reduction of every network's greedy policy.
-
-    See :func:`score_corrections` for the returned dict.
-    """
-    reference = rest_to_rest(distance, duration)
-    envs = VectorElasticHandling(network.count, load, control_step=control_step,
-                                 settling_time=settling_time, reference=reference)
-    return score_corrections(greedy_corrections(network, envs), reference, load, control_step,
-                             window)
-
-
-def score_corrections(corrections, reference, load: ElasticLoad, control_step: float = 0.01,
-                      window: float = 1.0) -> dict:
-    """Residuals (m/s^2) and reductions vs solid of correction sequences (count, K), in m.
-
-    Returns arrays (one entry per row): ``raw_residual``, ``smoothed_residual``,
-    ``raw_reduction``, ``smoothed_reduction``, and ``solid_residual`` (a float).
-    """
-    raw = [raw_profile(reference, a, control_step) for a in np.atleast_2d(corrections)]
-    smoothed = [smooth(p, reference.start, reference.goal) for p in raw]
-    solid = float(ExactSolution(reference, load).peak_acceleration(reference.duration, reference.duration + window)[0])
-    raw_value = raw_residual(raw, reference, load, window)
-    smoothed_solution = ExactSolution(smoothed, load)
-    smooth_value = smoothed_solution.peak_acceleration(smoothed_solution.durations, smoothed_solution.durations + window)
-    return {"solid_residual": solid, "raw_residual": raw_value, "smoothed_residual": smooth_value,
-            "raw_reduction": 1.0 - raw_value / solid,
-            "smoothed_reduction": 1.0 - smooth_value / solid}
+def td_loss(online: QNetwork, target: QNetwork, batch, loss: str = "mse") -> torch.Tensor:
+    """Sum over networks of the mean TD loss between Q(S, A; theta) and U of eq. (6)."""
+    obs, action, ret, next_obs, discount = batch
+    u = double_dqn_target(online, target, ret, next_obs, discount)
+    q = online(obs).gather(-1, action[..., None]).squeeze(-1)
+    if loss == "huber":
+        per_sample = torch.nn.functional.smooth_l1_loss(q, u, reduction="none")
+    else:
+        per_sample = (q - u).square()
+    return per_sample.mean(dim=1).sum()
 
 
 @dataclass
 class TrainingResult:
-    """Delivered networks, the config, the seeds and the per-validation log."""
+    """Delivered weights (numpy, one network per seed), the config, the seeds and the log."""
 
-    network: QNetwork
+    weights: dict
     config: DQNConfig
     seeds: list
-    log: list       # one dict per validation: episode, wall_time, ... per-seed lists
-    wall_time: float
+    log: list = field(default_factory=list)   # one dict per validation, per-seed lists
+    wall_time: float = 0.0   # s, from the start of the training loop
+    cpu_time: float = 0.0    # s of processor time of this process over the same span
+    interrupted: bool = False
 
 
-def seed_everything(seed: int) -> None:
-    """Fix python's and numpy's global generators (torch is not used in training)."""
-    random.seed(seed)
-    np.random.seed(seed % 2**32)
-
-
-def train(config: DQNConfig = RECIPE, seeds=(0,), progress: bool = True,
+def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
           load: ElasticLoad = TESTBED) -> TrainingResult:
     """Train one Double DQN per seed (all seeds as one batched network).
 
     Parameters
     ----------
     config : DQNConfig
-        :data:`TABLE1`, :data:`RECIPE` or a variant (``config.replace(...)``).
+        :data:`~elastolab.designs.dqn.config.DQN`, ``DQN_MARKOV``, ``TABLE1`` or a
+        variant (``config.replace(...)``).
     seeds : sequence of int
         One independent run per seed; run i depends on seeds[i] only.
     progress : bool
-        Show a tqdm progress bar.
+        Show a tqdm progress bar on stderr.
     load : ElasticLoad
         The simulated load (the design load).
 
+    Returns
+    -------
+    TrainingResult
+        With ``config.deliver == "validated"`` the network of the best
+        validation score, else the last.  Ctrl-C (KeyboardInterrupt) stops
+        training and returns what was reached, ``interrupted=True``.
+
     Examples
     --------
-    >>> result = train(RECIPE.replace(episodes=2, learning_starts=0), seeds=[0], progress=False)
-    >>> result.network.count, len(result.log) >= 1
-    (1, True)
+    >>> from elastolab.designs.dqn.config import DQN
+    >>> result = train(DQN.replace(episodes=2, learning_starts=0, validate_every=1),
+    ...                seeds=[0], progress=False)
+    >>> result.weights["w1"].shape, len(result.log)
+    ((1, 2, 48), 2)
     """
     from tqdm.auto import tqdm
 
     seeds = [check.integer_at_least("seed", s, 0) for s in seeds]
     if not seeds:
         raise ValueError("seeds must hold at least one seed; got []")
-    seed_everything(seeds[0])
-    count, c = len(seeds), config
-    rngs = [np.random.default_rng([seed, 1]) for seed in seeds]  # exploration and replay
-    online = QNetwork(count, seeds)
-    target = online.clone()
-    optimizer = Adam(online.theta, c.learning_rate)
+    c, count = config, len(seeds)
+    torch.set_num_threads(TORCH_THREADS)
+    rngs = [np.random.default_rng([seed, 1]) for seed in seeds]  # errors, exploration, replay
     envs = VectorElasticHandling(count * c.envs, load, c.duration, c.distance, c.control_step,
-                                 c.settling_time)
-    steps = envs.steps
+                                 c.settling_time, **c.env_options)
+    steps, size = envs.steps, envs.observation_size
     if c.buffer_size < c.envs * steps:
         raise ValueError(f"buffer_size must be at least envs * steps per episode "
                          f"({c.envs * steps}); got {c.buffer_size}")
+    online = QNetwork(count, seeds, size, c.zero_output)
+    target = QNetwork(count, seeds, size, c.zero_output)
+    target.load_state_dict(online.state_dict())
+    optimizer = torch.optim.Adam(online.parameters(), lr=c.learning_rate, fused=True)
+    acting = online.numpy_views()  # numpy views of the online weights: greedy actions
     # N_B transitions, but never more than the run produces (the ring never wraps then).
-    buffer = ReplayBuffer(count, min(c.buffer_size, c.episodes * c.envs * steps))
-    best_score = np.full(count, -np.inf)
-    best = online.clone()
-    log, gradient_steps, env_steps = [], 0, 0
-    start = time.perf_counter()
+    buffer = ReplayBuffer(count, min(c.buffer_size, c.episodes * c.envs * steps), size)
+    validator = Validator(validation_cases(c.time_fraction, load.mass, c.duration), count,
+                          load, c.env_options, c.smoothing, c.distance, c.control_step,
+                          c.settling_time)
+    # The training case is logged (learning curves), never used to select.
+    training_case = residual_map(c.duration, load, tuple(sorted(c.smoothing.items())),
+                                 c.distance, c.control_step)
+    training_envs = VectorElasticHandling(count, load, c.duration, c.distance, c.control_step,
+                                          c.settling_time, **c.env_options)
+    best_score = np.full(count, np.inf)
+    best = {name: w.copy() for name, w in acting.items()}
+    result = TrainingResult(best, config, seeds)
+    gradient_steps = 0
+    start, cpu_start = time.perf_counter(), time.process_time()
+    bar = tqdm(range(c.episodes), disable=not progress, desc=f"Double DQN ({c.name})",
+               unit="episode")
+    try:
+        for episode in bar:
+            # 1. Collect one episode in every environment with eps-greedy exploration.
+            epsilon = c.epsilon(episode)
+            for group in optimizer.param_groups:
+                group["lr"] = c.learning_rate_at(episode)
+            obs_seq = np.zeros((count, c.envs, steps + 1, size), np.float32)
+            act_seq = np.zeros((count, c.envs, steps), np.int64)
+            rew_seq = np.zeros((count, c.envs, steps))
+            half_widths = np.array([c.initial_error, c.initial_rate])
+            errors = np.concatenate([rng.uniform(-1.0, 1.0, (c.envs, 2)) for rng in rngs])
+            obs = envs.reset(errors * half_widths).reshape(count, c.envs, size).astype(np.float32)
+            for k in range(steps):
+                obs_seq[:, :, k] = obs
+                action = greedy(acting, obs)
+                low = np.maximum(action - c.exploration_radius, 0)
+                high = np.minimum(action + c.exploration_radius, ACTIONS.size - 1)
+                for i, rng in enumerate(rngs):  # uniform within +-radius of the greedy action
+                    explore = rng.random(c.envs) < epsilon
+                    action[i] = np.where(explore, rng.integers(low[i], high[i] + 1), action[i])
+                next_obs, reward, _ = envs.step(action.ravel())
+                obs = next_obs.reshape(count, c.envs, size).astype(np.float32)
+                act_seq[:, :, k] = action
+                rew_seq[:, :, k] = reward.reshape(count, c.envs)
 
-    bar = tqdm(range(c.episodes), disable=not progress, desc=f"Double DQN ({c.name})")
-    for episode in bar:
-        # 1. Collect one episode in every environment with eps-greedy exploration.
-        epsilon = c.epsilon(episode)
-        optimizer.learning_rate = c.learning_rate_at(episode)
-        obs_seq = np.zeros((count, c.envs, steps + 1, 2), np.float32)
-        act_seq = np.zeros((count, c.envs, steps), np.int64)
-        rew_seq = np.zeros((count, c.envs, steps))
-        obs = envs.reset().reshape(count, c.envs, 2).astype(np.float32)
-        for k in range(steps):
-            obs_seq[:, :, k] = obs
-            action = online(obs).argmax(axis=-1)
-            low = np.maximum(action - c.exploration_radius, 0)
-            high = np.minimum(action + c.exploration_radius, ACTIONS.size - 1)
-            for i, rng in enumerate(rngs):  # uniform within +-radius of the greedy action
-                explore = rng.random(c.envs) < epsilon
-                random_action = rng.integers(low[i], high[i] + 1)
-                action[i] = np.where(explore, random_action, action[i])
-            next_obs, reward, _ = envs.step(action.ravel())
-            obs = next_obs.reshape(count, c.envs, 2).astype(np.float32)
-            act_seq[:, :, k] = action
-            rew_seq[:, :, k] = reward.reshape(count, c.envs)
-            env_steps += 1
+                # 2. Learn: Double DQN target (eq. 6), TD loss, Adam; target copy every N steps.
+                if buffer.size >= max(c.learning_starts, c.batch_size):
+                    for _ in range(c.updates_per_step):
+                        loss = td_loss(online, target, buffer.sample(rngs, c.batch_size), c.loss)
+                        optimizer.zero_grad(set_to_none=True)
+                        loss.backward()
+                        optimizer.step()
+                        gradient_steps += 1
+                        if gradient_steps % c.target_update == 0:
+                            target.load_state_dict(online.state_dict())  # theta^- <- theta
+            obs_seq[:, :, steps] = obs
+            buffer.add(*n_step_transitions(obs_seq, act_seq, rew_seq, c.gamma, c.n_step))
 
-            # 2. Learn: Double DQN target (eq. 6), squared error, Adam (eq. 4 with Adam steps).
-            if buffer.size >= max(c.learning_starts, c.batch_size):
-                for _ in range(c.updates_per_step):
-                    s, a, ret, s_next, discount = buffer.sample(rngs, c.batch_size)
-                    u = double_dqn_target(online, target, ret, s_next, discount)
-                    _, grad = online.gradient(s, a, u.astype(np.float32))
-                    optimizer.step(grad)
-                    gradient_steps += 1
-                    if gradient_steps % c.target_update == 0:
-                        target.copy_from(online)  # theta^- <- theta every N steps
-        obs_seq[:, :, steps] = obs
-        buffer.add(*n_step_transitions(obs_seq, act_seq, rew_seq, c.gamma, c.n_step))
-
-        # 3. Validate the greedy policy after smoothing; remember the best network.
-        if (episode + 1) % c.validate_every == 0 or episode + 1 == c.episodes:
-            scores = evaluate(online, load, c.duration, c.distance, c.control_step, c.settling_time)
-            improved = scores["smoothed_reduction"] > best_score
-            best_score = np.where(improved, scores["smoothed_reduction"], best_score)
-            for i in np.flatnonzero(improved):
-                for name in online.shapes:
-                    getattr(best, name)[i] = getattr(online, name)[i]
-            log.append({
-                "episode": episode + 1, "env_steps": env_steps * c.envs,
-                "gradient_steps": gradient_steps, "wall_time": time.perf_counter() - start,
-                "epsilon": epsilon, "return": rew_seq.sum(axis=-1).mean(axis=-1).tolist(),
-                "raw_reduction": scores["raw_reduction"].tolist(),
-                "smoothed_reduction": scores["smoothed_reduction"].tolist(),
-                "best_smoothed_reduction": best_score.tolist(),
-            })
-            bar.set_postfix(smoothed=f"{np.median(scores['smoothed_reduction']):.1%}",
-                            best=f"{np.median(best_score):.1%}")
-    delivered = best if c.deliver_best else online
-    return TrainingResult(delivered, config, seeds, log, time.perf_counter() - start)
+            # 3. Validate the greedy policy on the held-out cases; keep the best network.
+            if (episode + 1) % c.validate_every == 0 or episode + 1 == c.episodes:
+                residuals = validator.residuals(acting)
+                score = validator.score(residuals)
+                improved = score < best_score
+                best_score = np.where(improved, score, best_score)
+                for name, w in acting.items():
+                    best[name][improved] = w[improved]
+                corrections = rollout(lambda o: greedy(acting, o[:, None, :])[:, 0], training_envs)
+                training = training_case(corrections) / training_case.solid
+                result.log.append({
+                    "episode": episode + 1, "env_steps": (episode + 1) * c.envs * steps,
+                    "gradient_steps": gradient_steps, "wall_time": time.perf_counter() - start,
+                    "epsilon": epsilon, "return": rew_seq.sum(axis=-1).mean(axis=-1).tolist(),
+                    "validation_score": score.tolist(), "best_validation_score":
+                        best_score.tolist(), "validation_residuals": residuals.T.tolist(),
+                    "training_case_reduction": (1.0 - training).tolist(),
+                })
+                bar.set_postfix(score=f"{np.median(score):.2f}",
+                                best=f"{np.median(best_score):.2f}")
+    except KeyboardInterrupt:
+        result.interrupted = True
+    finally:
+        bar.close()
+    if c.deliver == "last" or not result.log:
+        result.weights = {name: w.copy() for name, w in acting.items()}
+    result.wall_time = time.perf_counter() - start
+    result.cpu_time = time.process_time() - cpu_start
+    return result

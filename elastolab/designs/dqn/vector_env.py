@@ -2,7 +2,7 @@
 
 The Double DQN collects its experience here: one call to :meth:`step`
 advances every copy by one control step (a few microseconds for hundreds of
-copies).  It computes exactly what :class:`~elastolab.dqn.env.ElasticHandlingEnv`
+copies).  It computes exactly what :class:`~elastolab.designs.dqn.env.ElasticHandlingEnv`
 computes (that environment is this one with a single copy).
 """
 
@@ -15,17 +15,25 @@ from ...model.load import TESTBED, ElasticLoad
 from ...model.trajectory import Trajectory, rest_to_rest
 from .dynamics import ACTIONS, CorrectionDynamics
 
-__all__ = ["VectorElasticHandling", "OBSERVATION_SCALE", "ACTION_PENALTY", "rollout"]
+__all__ = ["VectorElasticHandling", "OBSERVATIONS", "OBSERVATION_SCALE",
+           "REFERENCE_ACCELERATION_SCALE", "ACTION_PENALTY", "rollout"]
+
+OBSERVATIONS = ("error", "markov")
+"""``"error"``: (e, e') of eq. (17); ``"markov"``: (e, e', y_ref'') (a departure, see below)."""
 
 OBSERVATION_SCALE = np.array([0.002, 0.05])
 """Units of the observation: e in 2 mm, e' in 0.05 m/s: order one where a good policy keeps them."""
+
+REFERENCE_ACCELERATION_SCALE = 20.0
+"""Unit of the third entry of the ``"markov"`` observation, m/s^2 (y_ref'' peaks at 32 m/s^2
+for 0.55 m in 0.4 s)."""
 
 ACTION_PENALTY = 0.5
 """Weight of |a| in the reward of eq. (18)."""
 
 
 class VectorElasticHandling:
-    """``num_envs`` identical episodes of the corrected rest-to-rest motion.
+    """``num_envs`` episodes of the corrected rest-to-rest motion, stepped together.
 
     Parameters
     ----------
@@ -43,16 +51,31 @@ class VectorElasticHandling:
         Window after T in s whose swing the last reward pays for (default 0.2).
     reference : Trajectory, optional
         Use this reference instead of ``rest_to_rest(distance, duration)``.
+    observation : {"error", "markov"}, optional
+        What the agent observes (default ``"error"``, eq. 17).
+    units : (float, float), optional
+        Units of e (m) and e' (m/s) in the observation (default
+        :data:`OBSERVATION_SCALE`).
 
     Notes
     -----
-    Observations are (e / 2 mm, e' / 0.05 m/s) of eq. (17), taken just before
-    each action.  The reward of step k is eq. (18) at t_{k+1}:
-    -|e| - |e'| - 0.5 |a_k| in SI values.  After the last decision the TCP
-    steps to the goal and holds it; no action can change the motion after T,
-    so the settling window is not made of decisions: the last reward adds
-    -(|e| + |e'|) at every control step of the window.  Every copy ends after
-    K = T / control_step steps.
+    Observations are (e / 2 mm, e' / 0.05 m/s) of eq. (17) (other ``units``
+    can be chosen), taken just before
+    each action.  ``"markov"`` appends y_ref'' / 20 m/s^2 at the middle of the
+    control step the action will be held for (0 once the reference has
+    arrived): the error obeys m e'' + d e' + c e = m y_ref'' - c a - d a', so
+    with (e, e') alone the driver y_ref''(t) is hidden and the problem is not
+    Markov; with it the ideal correction (m/c) y_ref'' is a linear function of
+    the observation, the same at every motion time.
+
+    The reward of step k is eq. (18) at t_{k+1}: -|e| - |e'| - 0.5 |a_k| in SI
+    values.  After the last decision the TCP steps to the goal and holds it;
+    no action can change the motion after T, so the settling window is not
+    made of decisions: the last reward adds -(|e| + |e'|) at every control
+    step of the window.  Every copy ends after K = T / control_step steps.
+
+    ``reset(errors)`` starts the object away from the reference, so that
+    training can see a neighbourhood of the tracking error, not one curve.
 
     Examples
     --------
@@ -63,29 +86,49 @@ class VectorElasticHandling:
     >>> obs, reward, done = envs.step(np.full(3, 50))   # a = 0: the plain reference
     >>> reward.shape, done
     ((3,), False)
+    >>> VectorElasticHandling(2, observation="markov").reset().shape
+    (2, 3)
     """
 
     def __init__(self, num_envs: int = 1, load: ElasticLoad = TESTBED, duration: float = 0.4,
                  distance: float = 0.55, control_step: float = 0.01, settling_time: float = 0.2,
-                 reference: Trajectory | None = None):
+                 reference: Trajectory | None = None, observation: str = "error",
+                 units=tuple(OBSERVATION_SCALE)):
         self.num_envs = check.integer_at_least("num_envs", num_envs, 1)
+        self.observation = check.choice("observation", observation, OBSERVATIONS)
+        if len(units) != 2:
+            raise ValueError(f"units must be (error unit in m, rate unit in m/s); got {units!r}")
+        self.units = np.array([check.positive("units[0]", units[0], "m"),
+                               check.positive("units[1]", units[1], "m/s")])
         if reference is None:
             reference = rest_to_rest(distance=distance, duration=duration)
         self.model = CorrectionDynamics(reference, load, control_step, settling_time)
         self.steps = self.model.steps
+        middle = self.model.times[:self.steps] + 0.5 * control_step
+        self.drive = np.append(reference(middle, 2), 0.0) / REFERENCE_ACCELERATION_SCALE
         self.reset()
 
     @property
     def reference(self) -> Trajectory:
         return self.model.reference
 
-    def reset(self) -> np.ndarray:
-        """Every copy at rest at the start; returns observations (num_envs, 2)."""
+    @property
+    def observation_size(self) -> int:
+        return 2 if self.observation == "error" else 3
+
+    def reset(self, errors=None) -> np.ndarray:
+        """Start every copy; returns observations (num_envs, observation_size).
+
+        ``errors`` (num_envs, 2): initial (e, e') in (m, m/s) of every copy, the
+        object displaced from the reference and moving; default: at rest.
+        """
         self.k = 0
-        self.deviation = np.zeros((self.num_envs, 2))
         self.correction = np.zeros(self.num_envs)
-        self.last_error = self.model.error(0, self.deviation, self.correction)
-        return self.last_error / OBSERVATION_SCALE
+        self.deviation = np.zeros((self.num_envs, 2))
+        if errors is not None:
+            errors = np.broadcast_to(np.asarray(errors, dtype=float), (self.num_envs, 2))
+            self.deviation = np.linalg.solve(self.model.output, -errors.T).T  # e = -output dx
+        return self._observe(self.model.error(0, self.deviation, self.correction))
 
     def step(self, actions) -> tuple[np.ndarray, np.ndarray, bool]:
         """Apply action indices (num_envs,) in 0..100; returns (obs, reward, done)."""
@@ -101,14 +144,20 @@ class VectorElasticHandling:
         if done:
             reward -= np.abs(model.settling_error(self.deviation)).sum(axis=(1, 2))
             error = model.error(self.k, self.deviation, np.zeros_like(a))  # TCP at the goal
-        self.correction, self.last_error = a, error
-        return error / OBSERVATION_SCALE, reward, done
+        self.correction = a
+        return self._observe(error), reward, done
+
+    def _observe(self, error: np.ndarray) -> np.ndarray:
+        obs = error / self.units
+        if self.observation == "markov":
+            obs = np.concatenate([obs, np.full((self.num_envs, 1), self.drive[self.k])], axis=1)
+        return obs
 
 
 def rollout(policy, envs: VectorElasticHandling) -> np.ndarray:
     """Corrections a_k (num_envs, K) in m of a deterministic ``policy`` run in ``envs``.
 
-    ``policy`` maps observations (num_envs, 2) to action indices (num_envs,).
+    ``policy`` maps observations (num_envs, observation_size) to action indices (num_envs,).
 
     Examples
     --------

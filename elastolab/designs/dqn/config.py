@@ -1,0 +1,145 @@
+"""Every setting of a Double DQN training run in one dataclass, and the named configurations.
+
+* :data:`TABLE1` -- the paper's Table 1: lr 1e-3, gamma 0.99, replay buffer
+  1e6, minibatch 128, target copy every N = 30 gradient steps, "exploration
+  decay 0.0036" read as eps = max(0.01, exp(-0.0036 episode)), uniform random
+  exploration, one gradient step per environment step, the last network
+  delivered, every episode from rest.
+* :data:`DQN` -- the paper's agent (state eq. 17, reward eq. 18, 101
+  actions, 2-48-101, eq. 6 target) with what the paper leaves open chosen
+  to generalise (see the field comments and ``benchmarks/train_dqn.py --goal``).
+* :data:`DQN_MARKOV` -- the same, observing y_ref'' as well (a stated
+  departure from eq. 17).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from ... import _validation as check
+from .vector_env import OBSERVATIONS
+
+__all__ = ["DQNConfig", "TABLE1", "DQN", "DQN_MARKOV", "CONFIGS", "LOSSES"]
+
+LOSSES = ("mse", "huber")
+
+
+@dataclass(frozen=True)
+class DQNConfig:
+    """Every setting of a training run (units: s, m; counts are integers)."""
+
+    name: str = "table1"
+    observation: str = "error"           # "error": (e, e') of eq. (17); "markov": + y_ref''
+    episodes: int = 1500                 # episodes per environment copy
+    learning_rate: float = 1e-3          # alpha, eq. (4)
+    final_learning_rate: float | None = None  # linear decay to this value (None: constant)
+    gamma: float = 0.99                  # discount, eqs. (2)-(6)
+    buffer_size: int = 1_000_000         # N_B
+    batch_size: int = 128
+    target_update: int = 30              # N: gradient steps between target copies
+    loss: str = "mse"                    # "mse" or "huber" (smooth L1, delta 1)
+    zero_output: bool = False            # output layer starts at 0 (optimistic: all actions 0)
+    exploration_decay: float = 0.0036    # eps = max(eps_min, exp(-decay * episode))
+    exploration_min: float = 0.01
+    exploration_radius: int = 100        # random action uniform within +-radius of the greedy
+                                         # index (100: uniform over all actions)
+    observation_units: tuple = (0.002, 0.05)  # units of e (m) and e' (m/s) the network sees
+    initial_error: float = 0.0           # episodes start with |e| <= this (m), uniform
+    initial_rate: float = 0.0            # and |e'| <= this (m/s)
+    envs: int = 1                        # episodes run in lock step per seed
+    updates_per_step: int = 1            # gradient steps per (lock-step) environment step
+    n_step: int = 1                      # n of the n-step return
+    learning_starts: int = 1000          # transitions in the buffer before learning
+    validate_every: int = 10             # episodes between greedy validations
+    deliver: str = "last"                # "last" network or "validated" (best held-out score)
+    time_fraction: float = 1.0           # validation allowance at the held-out motion times
+    jerk_weight: float = 0.0             # smoothing: weight of int (P''')^2 in s^6
+    duration: float = 0.4                # motion time T of the training reference
+    distance: float = 0.55
+    control_step: float = 0.01
+    settling_time: float = 0.2
+
+    def __post_init__(self):
+        object.__setattr__(self, "observation_units", tuple(self.observation_units))
+        if len(self.observation_units) != 2:
+            raise ValueError(f"observation_units must be (m, m/s); got {self.observation_units!r}")
+        for i, unit in enumerate(self.observation_units):
+            check.positive(f"observation_units[{i}]", unit)
+        if not isinstance(self.zero_output, bool):
+            raise ValueError(f"zero_output must be True or False; got {self.zero_output!r}")
+        for name in ("episodes", "buffer_size", "batch_size", "target_update", "envs",
+                     "updates_per_step", "n_step", "validate_every"):
+            check.integer_at_least(name, getattr(self, name), 1)
+        check.integer_at_least("learning_starts", self.learning_starts, 0)
+        check.integer_at_least("exploration_radius", self.exploration_radius, 1)
+        check.positive("learning_rate", self.learning_rate)
+        if self.final_learning_rate is not None:
+            check.positive("final_learning_rate", self.final_learning_rate)
+        for name in ("exploration_decay", "initial_error", "initial_rate", "jerk_weight"):
+            check.non_negative(name, getattr(self, name))
+        check.positive("time_fraction", self.time_fraction)
+        for name in ("duration", "distance", "control_step"):
+            check.positive(name, getattr(self, name))
+        check.non_negative("settling_time", self.settling_time)
+        check.choice("observation", self.observation, OBSERVATIONS)
+        check.choice("loss", self.loss, LOSSES)
+        check.choice("deliver", self.deliver, ("last", "validated"))
+        if not 0.0 <= self.gamma < 1.0:
+            raise ValueError(f"gamma must be in [0, 1); got {self.gamma!r}")
+        if not 0.0 <= self.exploration_min <= 1.0:
+            raise ValueError(f"exploration_min must be in [0, 1]; got {self.exploration_min!r}")
+
+    @property
+    def env_options(self) -> dict:
+        """Keyword arguments of :class:`~elastolab.designs.dqn.vector_env.VectorElasticHandling`
+        that define what the network observes."""
+        return {"observation": self.observation, "units": self.observation_units}
+
+    @property
+    def smoothing(self) -> dict:
+        """Keyword arguments of the deployed smoothing (:mod:`elastolab.designs.dqn.smoothing`)."""
+        return {"jerk_weight": self.jerk_weight}
+
+    def epsilon(self, episode: int) -> float:
+        """Exploration probability in ``episode`` (0-based)."""
+        return max(self.exploration_min, math.exp(-self.exploration_decay * episode))
+
+    def learning_rate_at(self, episode: int) -> float:
+        """Adam step size in ``episode``: constant, or linear to ``final_learning_rate``."""
+        if self.final_learning_rate is None:
+            return self.learning_rate
+        fraction = episode / max(1, self.episodes - 1)
+        return self.learning_rate + fraction * (self.final_learning_rate - self.learning_rate)
+
+    def replace(self, **changes) -> "DQNConfig":
+        return dataclasses.replace(self, **changes)
+
+
+TABLE1 = DQNConfig()
+"""The paper's Table 1 (see the module docstring for how 'decay' is read)."""
+
+DQN = DQNConfig(
+    name="dqn", episodes=800, learning_rate=5e-4, final_learning_rate=5e-5, gamma=0.8,
+    n_step=3, exploration_decay=0.01, exploration_min=0.5, exploration_radius=2, envs=8,
+    target_update=100, validate_every=5, deliver="validated", buffer_size=5000,
+    initial_error=0.002, initial_rate=0.05, zero_output=True, jerk_weight=1e-12,
+)
+"""The paper's agent (eq. 17 state, eq. 18 reward, 101 actions, 2-48-101, eq. 6 target).
+
+What the paper leaves open, chosen by measurement (single-seed comparisons while building):
+episodes start from random tracking errors (|e| <= 2 mm, |e'| <= 0.05 m/s), so Q is
+learned on a neighbourhood of the origin; exploration jitters the greedy action by up to
+2 indices (1.2 mm) half of the time, so the neighbouring actions' values are learned; the
+output layer starts at zero; gamma 0.8 with 3-step returns, 8 episodes in lock step, a
+replay memory of 5,000 transitions; every 5 episodes the greedy policy is scored on the
+held-out cases of :mod:`.validation` and the best network is delivered; the smoothing
+keeps pins 0-2 and penalises jerk (1e-12 s^6, about 16 Hz)."""
+
+DQN_MARKOV = DQN.replace(name="dqn_markov", observation="markov", time_fraction=0.2, n_step=1,
+                         exploration_radius=3, exploration_min=0.3, zero_output=False)
+"""``dqn`` observing y_ref'' as well (a stated departure from eq. 17), with 1-step targets
+(no exploratory actions inside a target) and exploration within 3 indices, 30 % of the time."""
+
+CONFIGS = {"table1": TABLE1, "dqn": DQN, "dqn_markov": DQN_MARKOV}

@@ -1,0 +1,63 @@
+"""The greedy policy of a trained Q-network, in numpy: what deployment needs (no torch).
+
+The network of the paper (sec. 3.2) has 2 inputs, 48 hidden neurons (ReLU)
+and 101 outputs, one Q-value per action.  Its greedy action is two matrix
+products and an argmax.  Weights are plain arrays with a leading axis over
+networks (one per seed): ``w1`` (count, inputs, 48), ``b1`` (count, 1, 48),
+``w2`` (count, 48, 101), ``b2`` (count, 1, 101) -- the layout of
+:class:`elastolab.designs.dqn.network.QNetwork`, which trains them in torch.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["HIDDEN", "PARAMETERS", "q_values", "greedy", "checked_weights"]
+
+HIDDEN = 48
+"""Neurons of the hidden layer."""
+
+PARAMETERS = ("w1", "b1", "w2", "b2")
+"""Names of the weight arrays."""
+
+
+def q_values(weights: dict, obs: np.ndarray) -> np.ndarray:
+    """Q(s, .) for observations (count, batch, inputs): shape (count, batch, actions).
+
+    Examples
+    --------
+    >>> w = {"w1": np.ones((1, 2, 3)), "b1": np.zeros((1, 1, 3)),
+    ...      "w2": np.eye(3)[None], "b2": np.zeros((1, 1, 3))}
+    >>> q_values(w, np.array([[[1.0, -2.0]]])).tolist()
+    [[[0.0, 0.0, 0.0]]]
+    """
+    hidden = np.maximum(obs @ weights["w1"] + weights["b1"], 0.0)
+    return hidden @ weights["w2"] + weights["b2"]
+
+
+def greedy(weights: dict, obs: np.ndarray) -> np.ndarray:
+    """argmax_a Q(s, a) for observations (count, batch, inputs): action indices (count, batch)."""
+    return q_values(weights, obs).argmax(axis=-1)
+
+
+def checked_weights(state, source: str, actions: int = 101) -> dict:
+    """``state`` as float32 arrays after checking names, shapes and values; else ValueError.
+
+    ``source`` names where the weights came from (a file) in the message.
+    """
+    if not hasattr(state, "keys") or set(state.keys()) != set(PARAMETERS):
+        keys = sorted(state.keys()) if hasattr(state, "keys") else type(state).__name__
+        raise ValueError(f"{source} must hold exactly the arrays w1, b1, w2, b2; got {keys}")
+    arrays = {name: np.asarray(state[name]) for name in PARAMETERS}
+    w1 = arrays["w1"]
+    if w1.ndim != 3 or w1.shape[0] < 1 or w1.shape[1] < 1:
+        raise ValueError(f"{source}: w1 must have shape (count, inputs, {HIDDEN}); got {w1.shape}")
+    count, inputs = w1.shape[:2]
+    shapes = {"w1": (count, inputs, HIDDEN), "b1": (count, 1, HIDDEN),
+              "w2": (count, HIDDEN, actions), "b2": (count, 1, actions)}
+    for name, shape in shapes.items():
+        if arrays[name].shape != shape:
+            raise ValueError(f"{source}: {name} must have shape {shape}; got {arrays[name].shape}")
+        if arrays[name].dtype.kind != "f" or not np.all(np.isfinite(arrays[name])):
+            raise ValueError(f"{source}: {name} must hold finite floating-point numbers")
+    return {name: a.astype(np.float32) for name, a in arrays.items()}

@@ -1,0 +1,116 @@
+"""The facts issue 11 builds on, checked: the error equation, the yardstick, the sampled loop."""
+
+import numpy as np
+import pytest
+
+import elastolab as el
+from elastolab.designs.dqn.feedback import (closed_loop_eigenvalues, linear_feedback_corrections,
+                                    linear_feedback_design)
+from elastolab.designs.dqn.smoothing import smooth, smooth_corrections
+from elastolab.designs.dqn.tracking_error import error_equation
+from elastolab.designs.dqn.validation import FINE_TIMES, ResidualMap
+
+LOAD = el.TESTBED
+
+
+@pytest.mark.parametrize("profile", ["solid", "fbc", "fbc_damping", "feedback", "jerk-penalised"])
+@pytest.mark.parametrize("mass", [0.15, 0.281, 0.45])
+def test_error_equation_holds_along_the_exact_motion(profile, mass):
+    reference = el.rest_to_rest(0.55, 0.5)
+    plant = LOAD.with_mass(mass)
+    if profile == "feedback":
+        u = linear_feedback_design(reference, LOAD)
+    elif profile == "jerk-penalised":
+        u = smooth(el.design("fbc", reference, LOAD), 0.0, 0.55, jerk_weight=1e-11)
+    else:
+        u = el.design(profile, reference, LOAD)
+    t = np.linspace(0.003, 0.497, 57)
+    lhs, rhs = error_equation(u, reference, plant, t)
+    scale = plant.mass * np.abs(reference(t, 2)).max()
+    np.testing.assert_allclose(lhs, rhs, atol=1e-9 * scale)
+
+
+def test_the_perfect_correction_is_a_function_of_time_not_of_the_error():
+    """Along FBC's motion (undamped load) e = e' = 0 at every instant, yet the correction varies."""
+    reference = el.rest_to_rest(0.55, 0.4)
+    undamped = el.ElasticLoad(damping=0.0)
+    u = el.design("fbc", reference, undamped)
+    t = np.linspace(0.0, 0.4, 41)
+    motion = el.simulate(u, undamped, t=t)
+    assert np.abs(reference(t) - motion.position).max() < 1e-9
+    assert np.abs(reference(t, 1) - motion.velocity).max() < 1e-8
+    a = u(t) - reference(t)
+    assert np.ptp(a) > 0.02  # 26 mm of correction at zero error: no a(e, e') can do this
+
+
+def test_the_linear_yardstick_figures_of_the_issue():
+    """a = 1.5 e + 0.03 e' on the grid, smoothed (pins 0-2): 94 % at 0.4 s, worse at the dips."""
+    def reduction(duration, mass=LOAD.mass):
+        reference = el.rest_to_rest(0.55, duration)
+        u = linear_feedback_design(reference, LOAD)
+        plant = LOAD.with_mass(mass)
+        return el.reduction(el.residual_acceleration(u, plant),
+                            el.residual_acceleration(reference, plant))
+
+    assert reduction(0.4) == pytest.approx(0.942, abs=0.001)
+    assert 0.86 < reduction(0.52) < 0.89 and 0.85 < reduction(0.63) < 0.87
+    assert reduction(0.47) == pytest.approx(-1.70, abs=0.01)
+    assert reduction(0.74) == pytest.approx(-1.06, abs=0.02)
+    assert reduction(0.4, 0.15) < 0 and reduction(0.4, 0.2) < 0
+
+
+def test_solid_has_spectral_dips():
+    values = {T: el.residual_acceleration(el.rest_to_rest(0.55, T), LOAD)
+              for T in (0.4, 0.47, 0.6, 0.74)}
+    assert values[0.4] == pytest.approx(12.94, abs=0.01)
+    for T, expected in ((0.47, 0.365), (0.6, 0.131), (0.74, 0.114)):
+        assert values[T] == pytest.approx(expected, abs=0.001)
+
+
+def test_the_old_agents_law_has_an_alternating_mode_and_fast_laws_do_not():
+    slow = closed_loop_eigenvalues(0.72, 0.062)
+    alternating = slow[np.abs(slow.imag) < 1e-12].real.min()
+    assert alternating == pytest.approx(-0.64, abs=0.01)
+    assert np.abs(closed_loop_eigenvalues(8.0, 0.06)).max() < 0.7
+    assert np.abs(closed_loop_eigenvalues(12.0, 0.1)).max() > 1.0  # too stiff: unstable
+
+
+def test_a_stiff_law_dithers_and_the_fit_removes_the_dither():
+    """The sigma-delta effect: ke = 8 leaves 0.63 m/s^2 raw but 0.11 after the degree-19 fit."""
+    from elastolab.designs.dqn.smoothing import raw_profile, raw_residual
+
+    reference = el.rest_to_rest(0.55, 0.4)
+    a = linear_feedback_corrections(reference, LOAD, 8.0, 0.06)
+    raw = raw_residual(raw_profile(reference, a, 0.01), reference, LOAD)[0]
+    smoothed = el.residual_acceleration(smooth_corrections(reference, a, 0.01)[0], LOAD)
+    assert raw > 0.5 and smoothed < 0.2
+
+
+def test_pinning_derivatives_3_and_4_spoils_even_the_exact_correction():
+    """Why the smoothing keeps pins 0-2 and penalises jerk instead (see smoothing's docstring)."""
+    for duration, worse_than in ((0.6, 0.131), (0.47, 0.365)):
+        reference = el.rest_to_rest(0.55, duration)
+        exact = el.design("fbc_damping", reference, LOAD)
+        assert el.residual_acceleration(smooth(exact, 0.0, 0.55), LOAD) < 1e-3
+        assert el.residual_acceleration(smooth(exact, 0.0, 0.55, pinned=4), LOAD) > worse_than
+        assert el.residual_acceleration(smooth(exact, 0.0, 0.55, jerk_weight=1e-12), LOAD) < 0.03
+
+
+@pytest.mark.parametrize("duration, mass, jerk_weight", [(0.4, 0.281, 0.0), (0.47, 0.281, 1e-12),
+                                                         (0.8, 0.15, 1e-12), (0.4, 0.098, 0.0)])
+def test_residual_map_matches_the_exact_residual(duration, mass, jerk_weight):
+    reference = el.rest_to_rest(0.55, duration)
+    a = np.random.default_rng(0).choice([-0.0006, 0.0, 0.0006], (3, round(duration / 0.01)))
+    a += linear_feedback_corrections(reference, LOAD)
+    fast = ResidualMap(duration, LOAD.with_mass(mass), {"jerk_weight": jerk_weight})(a)
+    profiles = smooth_corrections(reference, a, 0.01, jerk_weight=jerk_weight)
+    exact = el.residual_acceleration(profiles, [LOAD.with_mass(mass)] * 3)
+    np.testing.assert_allclose(fast, exact, rtol=1e-3)
+
+
+def test_reported_and_validation_motion_times_are_disjoint():
+    from elastolab.designs.dqn.validation import VALIDATION_TIMES
+
+    assert not set(VALIDATION_TIMES) & set(FINE_TIMES)
+    assert {0.4, 0.47, 0.5, 0.6, 0.7, 0.74, 0.8} <= set(FINE_TIMES)
+    assert len(FINE_TIMES) + len(VALIDATION_TIMES) == 41
