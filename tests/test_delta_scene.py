@@ -350,7 +350,7 @@ def test_default_comparison_has_every_registered_method_that_can_design(monkeypa
     monkeypatch.setitem(el.METHODS, "broken", broken)
     scene = compare_moves(after=0.1)
     assert [m.method for m in scene.moves] == [m for m in el.METHODS if m != "broken"]
-    assert "late (sky blue load" in scene.html() and "Left out: broken (no agent here)." in scene.caption
+    assert "late (dark grey load" in scene.html() and "Left out: broken (no agent here)." in scene.caption
     assert scene.left_out == {"broken": "no agent here"}
     with pytest.raises(ValueError, match="no agent here"):
         compare_moves(["solid", "broken"])

@@ -84,8 +84,10 @@ def test_markov_agent_learned_the_flatness_feedforward():
     assert np.corrcoef(a, feedforward)[0, 1] > 0.95
 
 
-def test_import_elastolab_does_not_import_torch_or_gymnasium():
-    code = "import sys, elastolab; print('torch' in sys.modules, 'gymnasium' in sys.modules)"
+def test_import_elastolab_does_not_import_torch_or_the_environment():
+    # gymnasium itself is imported by the registration (the package's one import side effect)
+    code = ("import sys, elastolab; print('torch' in sys.modules, "
+            "'elastolab.designs.dqn.env' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "False"]
 

@@ -194,7 +194,7 @@ def test_explorer_scene_and_cli_take_the_shapers(capsys):
     assert panel.residuals["zv"] < 1e-9 < panel.residuals["ei_equal_time"] < panel.residuals["solid"]
     scene = animate_moves(["zv", "zvd_equal_time"], after=0.3)
     assert [m.tcp_profile.duration for m in scene.moves] == pytest.approx([0.4 + 0.06285495, 0.4])
-    assert "zv (teal" in scene.caption and "zvd_equal_time (tan" in scene.caption
+    assert "(teal load)" in scene.figure_caption(0) and "(tan load)" in scene.figure_caption(1)
     assert main(["residual", "--method", "zvd", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["residual_acceleration"] < 1e-9

@@ -19,6 +19,7 @@ from scipy.integrate import solve_ivp
 from .. import _validation as check
 from ..model.load import ElasticLoad
 from ..model.trajectory import Trajectory
+from ..model.scenario import PAPER
 
 __all__ = ["StiffeningLoad", "InverseSpringProfile", "simulate_stiffening", "residual_stiffening"]
 
@@ -108,7 +109,7 @@ def simulate_stiffening(u, plant: StiffeningLoad, t):
     return y, y_dot, acceleration
 
 
-def residual_stiffening(u, plant: StiffeningLoad, window: float = 1.0, step: float = 1e-4) -> float:
+def residual_stiffening(u, plant: StiffeningLoad, window: float = PAPER.window, step: float = 1e-4) -> float:
     """max |y''| over [T, T + window] on a ``step`` grid (numerical: the load is nonlinear), m/s^2."""
     window = check.positive("window", window, "s")
     t = np.arange(0.0, u.duration + window + 0.5 * step, step)

@@ -24,6 +24,7 @@ from ..designs.registry import design
 from ..model.load import TESTBED
 from ..model.trajectory import rest_to_rest
 from .metrics import residual_acceleration
+from ..model.scenario import PAPER
 
 __all__ = ["SWEEP_METHODS", "PLANT_MASSES", "TARGETS", "Target", "Sweep", "generalisation_sweep",
            "check_target"]
@@ -111,7 +112,7 @@ def generalisation_sweep(methods=SWEEP_METHODS, times=FINE_TIMES, masses=PLANT_M
     smoothing = next(iter(agents.values())).config.smoothing if agents else {}
 
     def profile(method, duration):
-        reference = rest_to_rest(0.55, duration)
+        reference = rest_to_rest(PAPER.distance, duration)
         if method in agents:
             return agents[method].design(reference, TESTBED).renamed(method)
         if method == "linear_feedback":

@@ -307,7 +307,7 @@ def logarithmic_decrement(t, acceleration, mass, noise: float | None = None) -> 
     return Decrement(load, delta, float(td), zeta, int(index.size))
 
 
-def fbc_sensitivity_to_identification(identified: ElasticLoad, true: ElasticLoad, duration: float = 0.4,
+def fbc_sensitivity_to_identification(identified: ElasticLoad, true: ElasticLoad, duration: float = PAPER.duration,
                                       methods=("fbc", "fbc_damping")) -> dict:
     """What designing with ``identified`` instead of ``true`` costs FBC on the ideal plant.
 
@@ -334,7 +334,7 @@ def fbc_sensitivity_to_identification(identified: ElasticLoad, true: ElasticLoad
 
 
 def identification_error_for_reduction(target: float = 0.85, method: str = "fbc_damping",
-                                       duration: float = 0.4) -> tuple:
+                                       duration: float = PAPER.duration) -> tuple:
     """Relative stiffness identification errors c_identified / c_true - 1 (below, above) at
     which ``method``'s reduction against solid falls to ``target``.
 

@@ -8,13 +8,14 @@ from .. import _validation as check
 from ..model.load import ElasticLoad
 from ..model.simulator import PHASE_LIMIT, ExactSolution
 from ..model.trajectory import Trajectory
+from ..model.scenario import PAPER
 
 __all__ = ["residual_acceleration", "residual_floor", "reduction", "undamped_residual"]
 
 _RADIANS_PER_PART = 16.0  # undamped_residual: quadrature sub-intervals span at most this phase
 
 
-def residual_acceleration(u, plant, window: float = 1.0):
+def residual_acceleration(u, plant, window: float = PAPER.window):
     """Largest |y''| of the object over [T, T + window] after the TCP arrives, in m/s^2.
 
     Parameters

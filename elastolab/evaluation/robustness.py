@@ -189,7 +189,7 @@ class Sensitivity:
 
 
 def sensitivity(methods=ROBUSTNESS_METHODS, errors=FREQUENCY_ERRORS, reference: Trajectory | None = None,
-                design_load: ElasticLoad = TESTBED, window: float = 1.0) -> Sensitivity:
+                design_load: ElasticLoad = TESTBED, window: float = PAPER.window) -> Sensitivity:
     """Residual of each of ``methods`` against the plant's frequency error.
 
     Parameters

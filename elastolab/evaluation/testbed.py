@@ -38,6 +38,7 @@ from .. import _validation as check
 from ..model.load import TESTBED, ElasticLoad
 from ..model.polynomials import derivative_coefficients, horner
 from ..model.trajectory import Trajectory
+from ..model.scenario import PAPER
 
 __all__ = ["Testbed", "Measurement", "FreeOscillation", "EFFECTS", "IDEAL", "VIRTUAL_TESTBED",
            "servo_step_response"]
@@ -303,7 +304,7 @@ class Testbed:
     damping_scatter: float = 0.10
     start_scatter: float = 0.001
     pre_trigger: float = 0.05
-    window: float = 1.0
+    window: float = PAPER.window
 
     def __post_init__(self):
         if self.servo_frequency is not None:

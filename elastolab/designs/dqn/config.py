@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 from ... import _validation as check
 from .vector_env import OBSERVATIONS
+from ...model.scenario import PAPER
 
 __all__ = ["DQNConfig", "TABLE1", "DQN", "DQN_MARKOV", "CONFIGS", "LOSSES"]
 
@@ -56,10 +57,10 @@ class DQNConfig:
     deliver: str = "last"                # "last" network or "validated" (best held-out score)
     time_fraction: float = 1.0           # validation allowance at the held-out motion times
     jerk_weight: float = 0.0             # smoothing: weight of int (P''')^2 in s^6
-    duration: float = 0.4                # motion time T of the training reference
-    distance: float = 0.55
-    control_step: float = 0.01
-    settling_time: float = 0.2
+    duration: float = PAPER.duration     # motion time T of the training reference
+    distance: float = PAPER.distance
+    control_step: float = PAPER.control_step
+    settling_time: float = PAPER.settling_time
 
     def __post_init__(self):
         object.__setattr__(self, "observation_units", tuple(self.observation_units))

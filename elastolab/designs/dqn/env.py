@@ -14,6 +14,7 @@ from ...model.load import TESTBED, ElasticLoad
 from ...model.trajectory import Trajectory
 from .dynamics import ACTIONS
 from .vector_env import VectorElasticHandling
+from ...model.scenario import PAPER
 
 __all__ = ["ElasticHandlingEnv"]
 
@@ -124,8 +125,9 @@ class ElasticHandlingEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 
-    def __init__(self, load: ElasticLoad = TESTBED, duration: float = 0.4, distance: float = 0.55,
-                 control_step: float = 0.01, settling_time: float = 0.2,
+    def __init__(self, load: ElasticLoad = TESTBED, duration: float = PAPER.duration,
+                 distance: float = PAPER.distance, control_step: float = PAPER.control_step,
+                 settling_time: float = PAPER.settling_time,
                  reference: Trajectory | None = None, observation: str = "error",
                  initial_error: float = 0.0, initial_rate: float = 0.0,
                  units=(0.002, 0.05), render_mode: str | None = None):

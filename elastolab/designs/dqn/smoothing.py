@@ -39,6 +39,7 @@ from scipy.linalg import solve_triangular
 from ... import _validation as check
 from ...model.simulator import ExactSolution
 from ...model.trajectory import Trajectory, rest_to_rest_shape
+from ...model.scenario import PAPER
 
 __all__ = ["raw_profile", "deployed", "raw_residual", "smooth", "smooth_corrections",
            "CorrectionFit", "DEGREE"]
@@ -81,7 +82,7 @@ def _step_breakpoints(reference: Trajectory, shape, control_step: float) -> np.n
     return breakpoints
 
 
-def raw_residual(profiles, reference: Trajectory, plant, window: float = 1.0) -> np.ndarray:
+def raw_residual(profiles, reference: Trajectory, plant, window: float = PAPER.window) -> np.ndarray:
     """max |y''| over [T, T + window] of raw profiles as deployed (see :func:`deployed`), m/s^2."""
     profiles = [profiles] if isinstance(profiles, Trajectory) else list(profiles)
     window = check.positive("window", window, "s")
@@ -90,7 +91,7 @@ def raw_residual(profiles, reference: Trajectory, plant, window: float = 1.0) ->
     return solution.peak_acceleration(start, start + window)
 
 
-def deployed(profile: Trajectory, reference: Trajectory, hold: float = 1.0) -> Trajectory:
+def deployed(profile: Trajectory, reference: Trajectory, hold: float = PAPER.window) -> Trajectory:
     """The raw ``profile`` as the TCP runs it, with a piece of ``hold`` s on either side.
 
     Before t = 0 the TCP rests at the reference's start (the raw profile

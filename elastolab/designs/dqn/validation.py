@@ -44,6 +44,7 @@ from ...model.trajectory import rest_to_rest
 from .policy import greedy
 from .smoothing import CorrectionFit
 from .vector_env import VectorElasticHandling, rollout
+from ...model.scenario import PAPER
 
 __all__ = ["NOISE_FLOOR", "VALIDATION_TIMES", "VALIDATION_MASSES", "FINE_TIMES", "Case",
            "validation_cases", "ResidualMap", "residual_map", "Validator"]
@@ -111,7 +112,8 @@ class ResidualMap:
     """
 
     def __init__(self, duration: float, plant: ElasticLoad, smoothing: dict | None = None,
-                 distance: float = 0.55, control_step: float = 0.01, window: float = 1.0):
+                 distance: float = PAPER.distance,
+                 control_step: float = PAPER.control_step, window: float = PAPER.window):
         fit = CorrectionFit(rest_to_rest(distance, duration), control_step, **(smoothing or {}))
         basis = fit.basis_trajectories()  # every smoothed profile is rest + sum_j r_j basis_j
         state = ExactSolution(basis, plant)(np.full((len(basis), 1), duration))
@@ -142,8 +144,9 @@ class ResidualMap:
 
 @functools.lru_cache(maxsize=256)
 def residual_map(duration: float, plant: ElasticLoad, smoothing: tuple = (),
-                 distance: float = 0.55, control_step: float = 0.01,
-                 window: float = 1.0) -> ResidualMap:
+                 distance: float = PAPER.distance,
+                 control_step: float = PAPER.control_step,
+                 window: float = PAPER.window) -> ResidualMap:
     """A shared :class:`ResidualMap` (``smoothing`` as sorted (name, value) pairs): built once."""
     return ResidualMap(duration, plant, dict(smoothing), distance, control_step, window)
 
@@ -169,8 +172,9 @@ class Validator:
     """
 
     def __init__(self, cases, count: int, design_load: ElasticLoad, env_options: dict,
-                 smoothing: dict, distance: float = 0.55, control_step: float = 0.01,
-                 settling_time: float = 0.2):
+                 smoothing: dict, distance: float = PAPER.distance,
+                 control_step: float = PAPER.control_step,
+                 settling_time: float = PAPER.settling_time):
         self.cases = tuple(cases)
         self.envs = {t: VectorElasticHandling(count, design_load, t, distance, control_step,
                                               settling_time, **env_options)

@@ -14,6 +14,7 @@ from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
 from ...model.trajectory import Trajectory, rest_to_rest
 from .dynamics import ACTIONS, CorrectionDynamics
+from ...model.scenario import PAPER
 
 __all__ = ["VectorElasticHandling", "OBSERVATIONS", "OBSERVATION_SCALE",
            "REFERENCE_ACCELERATION_SCALE", "ACTION_PENALTY", "rollout"]
@@ -90,8 +91,9 @@ class VectorElasticHandling:
     (2, 3)
     """
 
-    def __init__(self, num_envs: int = 1, load: ElasticLoad = TESTBED, duration: float = 0.4,
-                 distance: float = 0.55, control_step: float = 0.01, settling_time: float = 0.2,
+    def __init__(self, num_envs: int = 1, load: ElasticLoad = TESTBED, duration: float = PAPER.duration,
+                 distance: float = PAPER.distance, control_step: float = PAPER.control_step,
+                 settling_time: float = PAPER.settling_time,
                  reference: Trajectory | None = None, observation: str = "error",
                  units=tuple(OBSERVATION_SCALE)):
         self.num_envs = check.integer_at_least("num_envs", num_envs, 1)

@@ -53,6 +53,7 @@ from .geometry import D4_1100, DeltaGeometry
 from .layout import figures
 from .recorder import SceneRecorder, keyframe_track
 from .scene import LoadDrawing, add_robot, add_trace, pose_robot, robot_poses, set_background, set_camera, trace_points
+from ...model.scenario import PAPER
 
 __all__ = ["SceneView", "Move", "MoveScene", "animate_moves", "show_move", "compare_moves", "set_viewer",
            "keyframes_needed", "KEYFRAME_BUDGET", "CAMERAS"]
@@ -335,8 +336,8 @@ def _root_track(times, context, close, zoom, arrival, flight):
 def animate_moves(
     methods: Sequence[str] = ("solid",),
     load: ElasticLoad = TESTBED,
-    duration: float = 0.4,
-    distance: float = 0.55,
+    duration: float = PAPER.duration,
+    distance: float = PAPER.distance,
     after: float = 1.0,
     design_load: ElasticLoad | None = None,
     view: SceneView = SceneView(),
