@@ -41,6 +41,11 @@ def check_output(path, option: str = "directory", force: bool = False) -> Path:
         raise ValueError(f"{option} must be inside an existing folder; {str(parent)!r} does not exist")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise ValueError(f"{option} must be inside a writable folder; {str(parent)!r} is not writable")
+    try:  # the permission bits can say yes where the file system says no (/proc, a read-only mount)
+        os.rmdir(tempfile.mkdtemp(prefix=f".{target.name}.probe.", dir=parent))
+    except OSError as error:
+        raise ValueError(f"{option} must be inside a writable folder; {str(parent)!r} is not writable "
+                         f"({error.strerror})") from None
     if target.exists() and not target.is_dir():
         raise ValueError(f"{option} must be a folder; {str(path)!r} exists as a file")
     if target.exists() and not force:
