@@ -56,7 +56,7 @@ book: assets $(PACKAGE_STAMP)
 
 ## unit: unit tests, doctests and every notebook under nbval
 unit: $(STAMP)
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest -n 2 --dist loadfile
 
 ## browser: every page of the built book in headless Chromium, offline (needs /usr/bin/chromium)
 browser: $(STAMP)
