@@ -37,6 +37,7 @@ from .designs import (
     tcp_from_flat_output,
 )
 from .designs.dqn import ENV_ID
+from .evaluation.identification import identify
 from .evaluation.metrics import reduction, residual_acceleration, residual_floor, undamped_residual
 from .model import (
     PAPER,
@@ -75,6 +76,7 @@ __all__ = [
     "residual_floor",
     "reduction",
     "undamped_residual",
+    "identify",
     "ENV_ID",
 ]
 

@@ -167,3 +167,10 @@ def test_error_the_robots_85_percent_would_need():
     fit = identify(record.t, record.acceleration, record.mass)
     achieved = abs(fit.load.stiffness / record.load.stiffness - 1)
     assert achieved < 1e-3 * min(-low, high)
+
+
+def test_identify_is_part_of_the_public_api():
+    import elastolab
+    from elastolab.evaluation import identification
+
+    assert elastolab.identify is identification.identify and "identify" in elastolab.__all__
