@@ -136,3 +136,12 @@ def test_bad_limits(kwargs, match):
         TcpLimits(**kwargs)
     with pytest.raises(ValueError, match="limits"):
         shortest_motion_time("fbc", 0.5, limits=(30.0, 3.0))
+
+
+def test_a_design_that_cannot_be_evaluated_at_a_short_time_only_rules_that_time_out():
+    # fbc_robust at a few ms cannot be evaluated in float64; the batch once failed as a whole and
+    # the search reported "tolerance not reached" although slower times meet it
+    fastest = shortest_motion_time("fbc_robust", 0.5, slowest=0.6, step=0.02)
+    assert 0.0 < fastest < 0.4
+    u = el.design("fbc_robust", el.rest_to_rest(0.55, 0.4), el.TESTBED)
+    assert el.residual_acceleration(u, el.TESTBED) <= 0.5

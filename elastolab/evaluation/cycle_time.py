@@ -108,13 +108,28 @@ def _excess(method, tolerance, design_load, plant, distance, limits):
             except ValueError:  # e.g. an equal-time shaper longer than T: not allowed
                 designs.append(rest_to_rest(distance, T))
                 failed.append(True)
-        ratio = np.atleast_1d(residual_acceleration(designs, [plant] * len(designs))) / tolerance
+        ratio = _residuals(designs, plant, failed) / tolerance
         if limits is not None:
             ratio = np.maximum(ratio, [peak(u, 2) / limits.acceleration for u in designs])
             ratio = np.maximum(ratio, [peak(u, 1) / limits.velocity for u in designs])
         return np.where(failed, 1.0, ratio - 1.0)
 
     return excess
+
+
+def _residuals(designs, plant, failed) -> np.ndarray:
+    """Residuals of ``designs`` in one batch; a design that cannot be evaluated in float64 (a very
+    short motion time) is marked in ``failed`` instead of failing the batch."""
+    try:
+        return np.atleast_1d(residual_acceleration(designs, [plant] * len(designs)))
+    except ValueError:
+        residuals = np.ones(len(designs))
+        for i, u in enumerate(designs):
+            try:
+                residuals[i] = residual_acceleration(u, plant)
+            except ValueError:
+                failed[i] = True
+        return residuals
 
 
 def shortest_motion_time(method: str, tolerance: float, design_load: ElasticLoad = PAPER.load,
