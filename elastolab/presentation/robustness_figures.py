@@ -1,13 +1,16 @@
-"""The robustness figure: residual against the error in the load's natural frequency."""
+"""The toolbox figures: identification from a free oscillation, and the residual against the error
+in the load's natural frequency."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..evaluation.identification import Identification
 from ..evaluation.robustness import Sensitivity
+from ..evaluation.testbed import FreeOscillation
 from . import style
 
-__all__ = ["figure_sensitivity"]
+__all__ = ["figure_sensitivity", "figure_free_oscillation"]
 
 
 @style.styled
@@ -43,4 +46,42 @@ def figure_sensitivity(curves: Sensitivity):
         top.text(0.01, 0.02, "left out: " + ", ".join(curves.unavailable), transform=top.transAxes,
                  fontsize=7, va="bottom")
     style.mark_simulated(figure, "simulated: ideal model, eq. (7)")
+    return figure
+
+
+@style.styled
+def figure_free_oscillation(record: FreeOscillation, fit: Identification, peaks):
+    """A free-oscillation record with its least-squares fit, and the logarithmic decrement.
+
+    Top: sensor II (noisy samples) over the record, the fitted damped sinusoid's
+    envelope and the peaks ``peaks`` (indices into the record) the hand method
+    uses.  Bottom: ln(peak height) against the peak number with its
+    least-squares line, whose slope is minus the logarithmic decrement.
+    """
+    peaks = np.asarray(peaks, dtype=int)
+    if peaks.ndim != 1 or peaks.size < 2:
+        raise ValueError(f"peaks must be at least 2 indices into the record; got {peaks.tolist()}")
+    if not isinstance(record, FreeOscillation) or not isinstance(fit, Identification):
+        raise ValueError("record must be a FreeOscillation and fit an Identification")
+    figure, (top, bottom) = style.new_figure(6.0, 5.2, layout=None, nrows=2)
+    figure.subplots_adjust(left=0.13, right=0.97, top=0.95, bottom=0.1, hspace=0.45)
+    t, a = record.t, record.acceleration
+    top.plot(t, a, color=style.color("solid"), lw=0.5, label="sensor II (noisy)")
+    envelope = np.hypot(*fit.amplitudes) * np.exp(-fit.decay_rate * (t - fit.t0))
+    top.plot(t, envelope, color=style.color("fbc_damping"), lw=1.2, ls="--", label="fitted envelope")
+    top.plot(t, -envelope, color=style.color("fbc_damping"), lw=1.2, ls="--")
+    top.plot(t[peaks], a[peaks], "o", ms=3, color=style.color("fbc"), label="peaks")
+    top.set(xlabel="time after release (s)", ylabel="y'' (m/s²)",
+            title=f"free oscillation, {record.t.size} samples, m = {1e3 * record.mass:.0f} g")
+    top.set_ylim(-1.15 * envelope[0], 1.6 * envelope[0])
+    top.legend(fontsize=7, ncols=3, loc="upper center")
+    number = np.arange(peaks.size)
+    logs = np.log(a[peaks])
+    slope, intercept = np.polyfit(number, logs, 1)
+    bottom.plot(number, logs, "o", ms=3, color=style.color("fbc"))
+    bottom.plot(number, intercept + slope * number, color=style.INK, lw=1.0,
+                label=f"slope = −δ = {slope:.4f}")
+    bottom.set(xlabel="peak number k", ylabel="ln(peak / (1 m/s²))")
+    bottom.legend(fontsize=8, loc="upper right")
+    style.mark_simulated(figure, "simulated: virtual testbed")
     return figure
