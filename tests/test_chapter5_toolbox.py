@@ -74,9 +74,9 @@ def test_free_oscillation_figure_builds():
 
 
 def test_coarse_cycle_time_grid_agrees_with_the_default():
-    """The chapter scans motion times 10 ms apart up to 1 s; the package's default is 5 ms up to 2 s."""
+    """The chapter scans motion times 20 ms apart up to 1 s; the package's default is 5 ms up to 2 s."""
     from elastolab.evaluation.cycle_time import PAPER_MOVE_LIMITS, shortest_motion_time
     for method in ("solid", "zvd"):
-        coarse = shortest_motion_time(method, 0.5, limits=PAPER_MOVE_LIMITS, step=0.01, slowest=1.0)
+        coarse = shortest_motion_time(method, 0.5, limits=PAPER_MOVE_LIMITS, step=0.02, slowest=1.0)
         fine = shortest_motion_time(method, 0.5, limits=PAPER_MOVE_LIMITS)
         assert coarse == pytest.approx(fine, abs=1e-6)

@@ -18,8 +18,8 @@ def figure_sensitivity(curves: Sensitivity):
     """Residual against frequency error (log scale; values at the round-off floor left out and
     named), and relative to
     solid with the closed forms dotted: |1 - (1 + e)^2| for FBC, V(w_p) for the shapers."""
-    figure, (top, bottom) = style.new_figure(6.0, 6.4, layout=None, nrows=2, sharex=True)
-    figure.subplots_adjust(left=0.13, right=0.97, top=0.94, bottom=0.1, hspace=0.12)
+    figure, (top, bottom) = style.new_figure(6.0, 7.0, layout=None, nrows=2, sharex=True)
+    figure.subplots_adjust(left=0.13, right=0.97, top=0.85, bottom=0.09, hspace=0.12)
     percent = 100.0 * curves.errors
     for method in curves.methods:
         values = np.where(curves.at_floor[method], np.nan, curves.residual[method])
@@ -35,10 +35,10 @@ def figure_sensitivity(curves: Sensitivity):
     if exact:
         top.text(0.5, 0.02, "at the round-off floor (not drawn): " + ", ".join(exact), fontsize=7,
                  transform=top.transAxes, ha="center", va="bottom")
-    top.set(yscale="log", ylim=(1e-3, 2e2), ylabel="residual (m/s²)",
-            title=f"designs for {1e3 * curves.design_load.mass:.0f} g, "
-                  f"T = {curves.reference.duration:g} s; plant stiffness (1 + e)² c")
-    top.legend(fontsize=7, ncols=4, loc="upper center")
+    top.set(yscale="log", ylim=(1e-3, 2e2), ylabel="residual (m/s²)")
+    figure.suptitle(f"designs for {1e3 * curves.design_load.mass:.0f} g, "
+                    f"T = {curves.reference.duration:g} s; plant stiffness (1 + e)² c", y=0.985, fontsize=10)
+    top.legend(fontsize=7, ncols=4, loc="lower center", bbox_to_anchor=(0.5, 1.01))  # above the data
     bottom.axhline(1.0, color=style.INK, lw=0.8)
     bottom.set(yscale="log", ylim=(1e-4, 3), xlabel="frequency error e = ω_p / ω_d − 1 (%)",
                ylabel="residual / solid's  (dotted: theory)")
