@@ -38,7 +38,7 @@ def figure_sensitivity(curves: Sensitivity):
     top.set(yscale="log", ylim=(1e-3, 2e2), ylabel="residual (m/s²)")
     figure.suptitle(f"designs for {1e3 * curves.design_load.mass:.0f} g, "
                     f"T = {curves.reference.duration:g} s; plant stiffness (1 + e)² c", y=0.985, fontsize=10)
-    top.legend(fontsize=7, ncols=4, loc="lower center", bbox_to_anchor=(0.5, 1.01))  # above the data
+    top.legend(fontsize=8, ncols=4, loc="lower center", bbox_to_anchor=(0.5, 1.01))  # above the data
     bottom.axhline(1.0, color=style.INK, lw=0.8)
     bottom.set(yscale="log", ylim=(1e-4, 3), xlabel="frequency error e = ω_p / ω_d − 1 (%)",
                ylabel="residual / solid's  (dotted: theory)")
@@ -74,7 +74,7 @@ def figure_free_oscillation(record: FreeOscillation, fit: Identification, peaks)
     top.set(xlabel="time after release (s)", ylabel="y'' (m/s²)",
             title=f"free oscillation, {record.t.size} samples, m = {1e3 * record.mass:.0f} g")
     top.set_ylim(-1.15 * envelope[0], 1.6 * envelope[0])
-    top.legend(fontsize=7, ncols=3, loc="upper center")
+    top.legend(fontsize=8, ncols=3, loc="upper center")
     number = np.arange(peaks.size)
     logs = np.log(a[peaks])
     slope, intercept = np.polyfit(number, logs, 1)
