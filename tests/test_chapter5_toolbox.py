@@ -80,3 +80,10 @@ def test_coarse_cycle_time_grid_agrees_with_the_default():
         coarse = shortest_motion_time(method, 0.5, limits=PAPER_MOVE_LIMITS, step=0.02, slowest=1.0)
         fine = shortest_motion_time(method, 0.5, limits=PAPER_MOVE_LIMITS)
         assert coarse == pytest.approx(fine, abs=1e-6)
+
+
+def test_sensitivity_figure_draws_the_tolerance():
+    from elastolab.evaluation.robustness import sensitivity
+    from elastolab.presentation.robustness_figures import figure_sensitivity
+    figure = figure_sensitivity(sensitivity(("solid", "zvd"), errors=[-0.1, 0.0, 0.1]), tolerance=0.5)
+    assert any("tolerance 0.5" in t.get_text() for t in figure.axes[0].texts)

@@ -14,10 +14,12 @@ __all__ = ["figure_sensitivity", "figure_free_oscillation"]
 
 
 @style.styled
-def figure_sensitivity(curves: Sensitivity):
+def figure_sensitivity(curves: Sensitivity, tolerance: float | None = None):
     """Residual against frequency error (log scale; values at the round-off floor left out and
     named), and relative to
-    solid with the closed forms dotted: |1 - (1 + e)^2| for FBC, V(w_p) for the shapers."""
+    solid with the closed forms dotted: |1 - (1 + e)^2| for FBC, V(w_p) for the shapers.
+
+    ``tolerance`` (m/s^2), if given, is drawn as a dashed line across the top panel."""
     figure, (top, bottom) = style.new_figure(6.0, 7.0, layout=None, nrows=2, sharex=True)
     figure.subplots_adjust(left=0.13, right=0.97, top=0.85, bottom=0.09, hspace=0.12)
     percent = 100.0 * curves.errors
@@ -35,6 +37,9 @@ def figure_sensitivity(curves: Sensitivity):
     if exact:
         top.text(0.5, 0.02, "at the round-off floor (not drawn): " + ", ".join(exact), fontsize=7,
                  transform=top.transAxes, ha="center", va="bottom")
+    if tolerance is not None:
+        top.axhline(tolerance, color=style.INK, lw=0.8, ls="--")
+        top.text(percent[0], tolerance * 1.15, f"tolerance {tolerance:g} m/s²", fontsize=7, va="bottom")
     top.set(yscale="log", ylim=(1e-3, 2e2), ylabel="residual (m/s²)")
     figure.suptitle(f"designs for {1e3 * curves.design_load.mass:.0f} g, "
                     f"T = {curves.reference.duration:g} s; plant stiffness (1 + e)² c", y=0.985, fontsize=10)
