@@ -16,6 +16,7 @@ parts:
       - file: chapters/02_differential_flatness
       - file: chapters/03_double_dqn
       - file: chapters/04_experimental_comparison
+      - file: chapters/05_classical_toolbox
       - file: chapters/06_what_comes_after
   - caption: Back matter
     chapters:
