@@ -108,6 +108,9 @@ def stiffening_peak_deflection(cubic: float = CUBIC, duration: float = PAPER.dur
     return float(spring.deflection_for_force(force))
 
 
+_PEAK_ACCELERATION = peak(rest_to_rest(PAPER.distance, PAPER.duration), 2)
+"""max |y_ref''| of the paper's move, m/s^2 (quoted in the hint of 6.3)."""
+
 EXERCISES = (
     Exercise("6.2", "the shortest motion time from which on the solid move leaves at most 0.1 m/s^2",
              "s", solve=lambda: shortest_motion_time("solid", 0.1), rtol=0.01,
@@ -116,6 +119,6 @@ EXERCISES = (
     Exercise("6.3", "the largest deflection of the stiffening spring (c3 = 1e6 N/m^3) under nonlinear "
                     "FBC in the 0.4 s move", "mm",
              solve=lambda: 1e3 * stiffening_peak_deflection(), rtol=0.01,
-             hint="the largest force is m max|y_ref''| (32.2 m/s^2 peak for 0.55 m in 0.4 s); solve "
-                  "c w + c3 w^3 = that force for w, in mm."),
+             hint=f"the largest force is m max|y_ref''| ({_PEAK_ACCELERATION:.1f} m/s^2 for 0.55 m in "
+                  "0.4 s); solve c w + c3 w^3 = that force for w, in mm."),
 )
