@@ -1,4 +1,8 @@
-"""Beyond the paper: a load whose spring stiffens, m y'' = c w + c3 w^3 + d w' with w = u - y.
+"""Beyond the paper: a load whose spring stiffens, m y'' = c s + c3 s^3 + d s' with s = u - y.
+
+s = u - y is the spring's stretch, the course's deflection w = y - u with its
+sign turned (the spring force is odd, so F(s) = -F(w)); the code's variable
+``w`` below is this stretch.
 
 The paper's conclusion asks how the methods fare on nonlinear models.  A
 flat spring bent far enough stiffens; the cubic term c3 w^3 is the simplest
@@ -49,7 +53,7 @@ class StiffeningLoad:
         object.__setattr__(self, "cubic", check.non_negative("cubic", self.cubic, "N/m^3"))
 
     def spring_force(self, w):
-        """c w + c3 w^3 in N for a deflection w = u - y in m."""
+        """c w + c3 w^3 in N for a stretch w = u - y in m (the course's deflection with its sign turned)."""
         w = np.asarray(w, dtype=float)
         return self.linear.stiffness * w + self.cubic * w**3
 
