@@ -40,7 +40,7 @@ ALT_TEXT = {
 }
 """A starting point for each figure's ``:alt:`` text (the chapter adds the numbers it states)."""
 
-_FBD_FONT = 13.0
+_FBD_FONT = 14.0
 
 
 def _spring(ax, x0, x1, y, turns=6, height=0.16, lead=0.2):
@@ -74,7 +74,7 @@ def free_body_diagram():
     the TCP (drawn for a stretched spring, y - u > 0), with Newton's law
     m y'' = -c (y - u) - d (y' - u') beneath.  Labels are typeset (mathtext).
     """
-    figure, ax = style.new_figure(4.8, 4.5, layout=None)
+    figure, ax = style.new_figure(4.0, 4.0, layout=None)
     figure.subplots_adjust(0.0, 0.0, 1.0, 1.0)
     ax.grid(False)
     ax.set_axis_off()
@@ -98,7 +98,7 @@ def free_body_diagram():
         _arrow(ax, (x, top + 0.85), (x + 0.7, top + 0.85), ink)
         ax.text(x + 0.78, top + 0.85, name, va="center", **font, color=ink)
     _arrow(ax, (-0.5, 2.25), (4.6, 2.25), ink, lw=1.0, scale=10)
-    ax.text(4.6, 2.12, "motion axis", ha="right", va="top", fontsize=10, color=ink)
+    ax.text(4.6, 2.12, "motion axis", ha="right", va="top", fontsize=12, color=ink)
 
     # (b) The object cut free: the forces of the spring and the damper on it.
     low = 0.95
@@ -137,7 +137,7 @@ def frequency_response(load: ElasticLoad, f_min: float = 0.1, f_max: float = 100
     f = np.unique(np.concatenate([np.logspace(np.log10(f_min), np.log10(f_max), 1200), near]))
     f = f[(f >= f_min) & (f <= f_max)]
     gain, phase = gain_and_phase(load, f)
-    figure, (top, bottom) = style.new_figure(5.2, 4.2, nrows=2, sharex=True)
+    figure, (top, bottom) = style.new_figure(4.2, 3.9, nrows=2, sharex=True)
     line = style.color("fbc_damping")
     top.semilogx(f, gain, color=line)
     bottom.semilogx(f, phase, color=line)
@@ -145,7 +145,7 @@ def frequency_response(load: ElasticLoad, f_min: float = 0.1, f_max: float = 100
         ax.axvline(f_n, color=style.color("fbc"), ls="--", lw=1.2)
         ax.grid(True, which="both", alpha=0.2)
     top.text(f_n / 1.2, gain.max(), f"$f_n$ = {f_n:.2f} Hz\npeak {gain.max():.0f} dB", ha="right", va="top",
-             fontsize=9.5)
+             fontsize=10.5)
     top.set_ylabel("gain $|G|$ (dB)")
     top.set_yticks(np.arange(-80, 81, 20))
     top.set_ylim(gain.min() - 5, gain.max() + 6)
@@ -165,7 +165,7 @@ def sensor_signals(u, plant: ElasticLoad, after: float = 1.0, step: float = 2e-4
     t = u.sample_times(after=after, step=step)
     r = simulate(u, plant, t)
     arrival = u.duration
-    figure, (top, bottom) = style.new_figure(5.6, 4.4, nrows=2, sharex=True)
+    figure, (top, bottom) = style.new_figure(4.4, 4.4, nrows=2, sharex=True)
     for ax in (top, bottom):
         ax.axvspan(t[0], arrival, color=style.INK, alpha=0.12, lw=0)
         ax.axvspan(arrival, t[-1], color=style.INK, alpha=0.04, lw=0)
@@ -179,13 +179,13 @@ def sensor_signals(u, plant: ElasticLoad, after: float = 1.0, step: float = 2e-4
     residual = np.abs(r.acceleration[t >= arrival]).max()
     for sign in (1, -1):
         bottom.plot([arrival, t[-1]], [sign * residual] * 2, color=style.color("fbc"), lw=1.4, ls=":")
-    bottom.text(t[-1], residual * 1.08, f"max $|\\ddot y|$ after arrival {residual:.1f} m/s²", ha="right",
-                va="bottom", fontsize=9)
+    bottom.text(t[-1], residual * 1.1, f"after arrival: {residual:.1f} m/s²", ha="right",
+                va="bottom", fontsize=10)
     peak = max(np.abs(r.tcp_acceleration).max(), np.abs(r.acceleration).max())
-    bottom.set_ylim(-1.35 * peak, 1.35 * peak)
+    bottom.set_ylim(-1.9 * peak, 1.35 * peak)
     bottom.set_ylabel("acceleration (m/s²)")
     bottom.set_xlabel("time (s)")
-    bottom.legend(loc="lower right", fontsize=8, ncols=2)
+    bottom.legend(loc="lower right", fontsize=9.5, ncols=1, handlelength=1.6)
     return figure
 
 
@@ -226,7 +226,7 @@ def residual_over_duration(durations, residuals: dict, undamped=None, marks=()):
     ``undamped`` (optional): the d = 0 spectrum formula's values, drawn dotted.
     ``marks`` (optional): (T, residual, text) points to mark and label, e.g. the dips.
     """
-    figure, ax = style.new_figure(5.6, 3.6)
+    figure, ax = style.new_figure(4.4, 3.4)
     lowest = np.inf
     for method, values in residuals.items():
         ax.semilogy(durations, values, color=style.color(method), label=style.label(method))
@@ -236,10 +236,10 @@ def residual_over_duration(durations, residuals: dict, undamped=None, marks=()):
                     label="solid, $d = 0$: $\\omega_n\\,|\\mathcal{F}\\{\\ddot u\\}(\\omega_n)|$")
     for T, value, text in marks:
         ax.plot([T], [value], "o", ms=5, color=style.color("fbc"), zorder=3)
-        ax.annotate(text, (T, value), xytext=(0, -14), textcoords="offset points", ha="center", va="top",
-                    fontsize=8.5, color=style.INK)
+        ax.annotate(text, (T, value), xytext=(5, -2), textcoords="offset points", ha="left", va="top",
+                    fontsize=10, color=style.INK)
     ax.set_ylim(bottom=0.25 * lowest)
     ax.set_xlabel("motion time $T$ (s)")
     ax.set_ylabel("max $|\\ddot y|$ after arrival (m/s²)")
-    ax.legend(fontsize=8.5, loc="upper right")
+    ax.legend(fontsize=9.5, loc="upper right")
     return figure
