@@ -240,6 +240,6 @@ def residual_over_duration(durations, residuals: dict, undamped=None, marks=()):
                     fontsize=10, color=style.INK)
     ax.set_ylim(bottom=0.25 * lowest)
     ax.set_xlabel("motion time $T$ (s)")
-    ax.set_ylabel("max $|\\ddot y|$ after arrival (m/s²)")
+    ax.set_ylabel("residual $\\max|\\ddot y|$ (m/s²)")
     ax.legend(fontsize=9.5, loc="upper right")
     return figure
