@@ -127,7 +127,7 @@ def gain_and_phase(load: ElasticLoad, f):
 
 
 @style.styled
-def frequency_response(load: ElasticLoad, f_min: float = 0.1, f_max: float = 100.0):
+def frequency_response(load: ElasticLoad, f_max: float = 100.0, f_min: float = 0.1):
     """Bode plot of Y/U = (d s + c)/(m s^2 + d s + c): gain in dB and phase over a log frequency axis in Hz.
 
     The natural frequency f_n = sqrt(c/m)/(2 pi) is marked (dashed) and named.
