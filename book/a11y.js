@@ -1,5 +1,5 @@
 // Accessibility repairs of markup this project does not write (elastolab): the theme's buttons,
-// the bibliography's list roles and the names of ipywidgets sliders. Each was a serious or
+// the bibliography's list roles, myst-nb's code toggles and the names of ipywidgets sliders. Each was a serious or
 // critical axe-core violation (tests_browser/test_accessibility.py runs axe over every page).
 // Served from the site root (book/assets.py) and loaded on every page (html_js_files).
 (function () {
@@ -15,6 +15,11 @@
       icon.querySelectorAll("title").forEach(function (title) { title.remove(); });
       icon.removeAttribute("aria-labelledby");
       icon.setAttribute("aria-hidden", "true");
+    });
+    // myst-nb's "Show code cell source" toggles (hide-input cells) are named "Toggle hidden
+    // content", which their visible text lacks: let the visible text name them.
+    root.querySelectorAll('summary[aria-label="Toggle hidden content"]').forEach(function (summary) {
+      summary.removeAttribute("aria-label");
     });
     // The bibliography is a role=list whose entries carry the deprecated doc-biblioentry role.
     root.querySelectorAll('.citation-list > [role="doc-biblioentry"]').forEach(function (entry) {
