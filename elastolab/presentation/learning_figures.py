@@ -14,7 +14,8 @@ from ..model.trajectory import Trajectory
 from ..designs.dqn.ablation import last_third, last_third_median
 from ..designs.dqn.validation import NOISE_FLOOR
 
-__all__ = ["learning_curve", "corrections", "buffer_ablation", "generalisation", "table1"]
+__all__ = ["learning_curve", "training_log", "corrections", "buffer_ablation", "generalisation",
+           "table1"]
 
 
 @style.styled
@@ -42,6 +43,42 @@ def learning_curve(log, x: str = "episode", best: bool = False, index: int = 0):
     ax.set_xlabel("episode" if x == "episode" else "training wall time (s)")
     ax.set_ylabel("smoothed reduction (%)")
     ax.set_ylim(max(min(ys) - 5, -100), 100)
+    return figure
+
+
+@style.styled
+def training_log(log, index: int = 0):
+    """What a training run learns, on log scales: the episode cost (top) and the residuals (bottom).
+
+    ``log`` is a shipped ``training_log.json`` (plain numbers) or
+    :attr:`TrainingResult.log <elastolab.designs.dqn.training.TrainingResult>` (per-seed lists;
+    ``index`` picks the seed).  Top: minus the return of the exploring training episodes
+    (mean over the environment copies).  Bottom: the greedy policy's residual at the training
+    case as a fraction of solid's (1 - reduction), and the validation score (worst held-out
+    residual over its allowance: below the dashed line 1 every held-out case meets its target);
+    the ring marks the delivered network, the best validation score.
+    """
+    def values(key):
+        return np.array([e[key][index] if isinstance(e[key], list) else e[key] for e in log],
+                        dtype=float)
+
+    figure, (top, bottom) = style.new_figure(6.0, 4.6, nrows=2, sharex=True)
+    episodes = np.array([e["episode"] for e in log])
+    top.semilogy(episodes, -values("return"), color=style.INK, lw=1)
+    top.set_ylabel("episode cost $-G$")
+    training = 1.0 - values("training_case_reduction")
+    score = values("validation_score")
+    bottom.semilogy(episodes, training, color=style.color("dqn"), lw=1,
+                    label="residual / solid's at 0.4 s, 281 g")
+    bottom.semilogy(episodes, score, color=style.INK, lw=1, ls=":",
+                    label="validation score (held-out cases)")
+    i = int(np.argmin(score))
+    bottom.plot([episodes[i]], [score[i]], "o", mfc="none", ms=9, color=style.INK,
+                label="delivered network")
+    bottom.axhline(1.0, color=style.INK, lw=0.8, ls="--")
+    bottom.set_xlabel("training episode")
+    bottom.set_ylabel("ratio")
+    bottom.legend(loc="upper right", fontsize=8)
     return figure
 
 
