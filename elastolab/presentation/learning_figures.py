@@ -8,6 +8,7 @@ Each function returns a :class:`matplotlib.figure.Figure` in the course style
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.ticker import NullFormatter
 
 from . import style as style
 from ..model.trajectory import Trajectory
@@ -78,7 +79,9 @@ def training_log(log, index: int = 0):
     bottom.axhline(1.0, color=style.INK, lw=0.8, ls="--")
     bottom.set_xlabel("training episode")
     bottom.set_ylabel("ratio")
-    bottom.legend(loc="upper right", fontsize=8)
+    bottom.legend(loc="lower left", fontsize=8)
+    for ax in (top, bottom):
+        ax.yaxis.set_minor_formatter(NullFormatter())
     return figure
 
 
@@ -129,14 +132,18 @@ def buffer_ablation(ablation: dict, threshold: float = 0.8):
 
 
 @style.styled
-def generalisation(sweep, floor: float = NOISE_FLOOR):
+def generalisation(sweep, floor: float = NOISE_FLOOR, stacked: bool = False):
     """Reduction (%) against motion time (281 g) and against plant mass (0.4 s), every method.
 
     ``sweep`` is a :class:`~elastolab.evaluation.generalisation.Sweep`.  Hollow markers: the residual is below
     ``floor`` (m/s^2, the testbed's noise floor), where methods cannot be told apart.
-    Reductions below -100 % are drawn at -100 %.
+    Reductions below -100 % are drawn at -100 %.  ``stacked``: the two panels one above
+    the other (legible on a phone) instead of side by side.
     """
-    figure, axes = style.new_figure(9.0, 3.6, ncols=2, sharey=True)
+    if stacked:
+        figure, axes = style.new_figure(6.0, 6.4, nrows=2, sharey=True)
+    else:
+        figure, axes = style.new_figure(9.0, 3.6, ncols=2, sharey=True)
     panels = ((axes[0], "time", np.asarray(sweep.times), sweep.time_residual, "motion time T (s)"),
               (axes[1], "mass", 1e3 * np.asarray(sweep.masses), sweep.mass_residual,
                "plant mass (g), designed for 281 g"))
@@ -153,7 +160,8 @@ def generalisation(sweep, floor: float = NOISE_FLOOR):
         ax.axhline(0.0, color=style.color("solid"), lw=1.2)
         ax.set_xlabel(xlabel)
         ax.set_ylim(-105, 105)
-    axes[0].set_ylabel("reduction vs solid (%)")
+    for ax in axes[:2 if stacked else 1]:
+        ax.set_ylabel("reduction vs solid (%)")
     axes[1].legend(loc="lower right", fontsize=8)
     style.mark_simulated(figure, "ideal plant" if sweep.plant == "ideal" else
                          f"virtual testbed, median of {sweep.runs} runs")
