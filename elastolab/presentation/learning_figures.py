@@ -8,7 +8,7 @@ Each function returns a :class:`matplotlib.figure.Figure` in the course style
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.ticker import NullFormatter
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from . import style as style
 from ..model.trajectory import Trajectory
@@ -63,7 +63,7 @@ def training_log(log, index: int = 0):
         return np.array([e[key][index] if isinstance(e[key], list) else e[key] for e in log],
                         dtype=float)
 
-    figure, (top, bottom) = style.new_figure(6.0, 4.6, nrows=2, sharex=True)
+    figure, (top, bottom) = style.new_figure(5.0, 4.6, nrows=2, sharex=True)
     episodes = np.array([e["episode"] for e in log])
     top.semilogy(episodes, -values("return"), color=style.INK, lw=1)
     top.set_ylabel("episode cost $-G$")
@@ -80,6 +80,8 @@ def training_log(log, index: int = 0):
     bottom.set_xlabel("training episode")
     bottom.set_ylabel("ratio")
     bottom.legend(loc="lower left", fontsize=8)
+    top.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))  # 2, 5, 10, 20, 50: a decade or two
+    top.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
     for ax in (top, bottom):
         ax.yaxis.set_minor_formatter(NullFormatter())
     return figure
@@ -87,12 +89,13 @@ def training_log(log, index: int = 0):
 
 @style.styled
 def corrections(reference: Trajectory, raw: Trajectory, smoothed: Trajectory,
-                feedforward: Trajectory | None = None):
+                feedforward: Trajectory | None = None, width: float = 7.0, height: float = 3.2):
     """The raw step correction p - y_ref and its degree-19 smoothing, in mm, over the motion.
 
     ``feedforward``, e.g. the FBC design, adds its own correction u - y_ref (dashed).
+    ``width`` and ``height`` in inches (narrower figures keep their text legible on phones).
     """
-    figure, ax = style.new_figure(7.0, 3.2)
+    figure, ax = style.new_figure(width, height)
     t = np.linspace(0.0, reference.duration, 801)
     ax.plot(t, 1e3 * (raw(t) - reference(t)), drawstyle="steps-post", color=style.color("dqn"),
             lw=1, label="raw correction p - y_ref")
@@ -141,7 +144,7 @@ def generalisation(sweep, floor: float = NOISE_FLOOR, stacked: bool = False):
     the other (legible on a phone) instead of side by side.
     """
     if stacked:
-        figure, axes = style.new_figure(6.0, 6.4, nrows=2, sharey=True)
+        figure, axes = style.new_figure(5.0, 6.4, nrows=2, sharey=True)
     else:
         figure, axes = style.new_figure(9.0, 3.6, ncols=2, sharey=True)
     panels = ((axes[0], "time", np.asarray(sweep.times), sweep.time_residual, "motion time T (s)"),
