@@ -93,3 +93,13 @@ def test_generalisation_stacked_puts_the_panels_one_above_the_other():
     time_axis, mass_axis = figures.generalisation(sweep, stacked=True).axes
     assert time_axis.get_position().y0 > mass_axis.get_position().y1 - 1e-9
     assert "motion time" in time_axis.get_xlabel() and "mass" in mass_axis.get_xlabel()
+
+
+def test_the_learning_loop_has_four_boxes_and_four_arrows():
+    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+    ax = figures.mdp_loop().axes[0]
+    assert sum(isinstance(p, FancyBboxPatch) for p in ax.patches) == 4
+    assert sum(isinstance(p, FancyArrowPatch) for p in ax.patches) == 4
+    texts = " ".join(t.get_text() for t in ax.texts)
+    assert "agent" in texts and "10 ms" in texts and "reward" in texts

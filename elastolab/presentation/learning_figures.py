@@ -15,8 +15,50 @@ from ..model.trajectory import Trajectory
 from ..designs.dqn.ablation import last_third, last_third_median
 from ..designs.dqn.validation import NOISE_FLOOR
 
-__all__ = ["learning_curve", "training_log", "corrections", "buffer_ablation", "generalisation",
+__all__ = ["mdp_loop", "learning_curve", "training_log", "corrections", "buffer_ablation", "generalisation",
            "table1"]
+
+
+@style.styled
+def mdp_loop():
+    """The agent-environment loop of chapter 3: what the agent sees, does and is paid, every 10 ms.
+
+    Four boxes in a cycle: the agent's network picks a correction a_k; the TCP follows
+    p = y_ref + a_k for one control step; the elastic load (eq. 7) moves; the tracking error
+    (e, e') and the reward r go back to the agent, which sees nothing else (not the time,
+    not the reference's acceleration).
+    """
+    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+    figure, ax = style.new_figure(5.0, 3.6, layout=None)
+    figure.subplots_adjust(0.01, 0.01, 0.99, 0.99)
+    ax.set_axis_off()
+    ax.grid(False)
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 7.2)
+    boxes = {  # centre, text
+        "agent": ((2.5, 5.6), "agent\n$Q(s, \\cdot\\,;\\theta)$, 2-48-101"),
+        "tcp": ((7.5, 5.6), "TCP holds\n$p = y_\\mathrm{ref} + a_k$\nfor 10 ms"),
+        "load": ((7.5, 1.6), "elastic load\n$m\\ddot y + d\\dot y + c y$\n$= d\\dot p + c p$"),
+        "error": ((2.5, 1.6), "tracking error\n$e = y_\\mathrm{ref} - y$\nreward $r_{k+1}$"),
+    }
+    for key, ((x, y), text) in boxes.items():
+        colour = style.color("dqn") if key == "agent" else style.INK
+        ax.add_patch(FancyBboxPatch((x - 2.0, y - 1.0), 4.0, 2.0, boxstyle="round,pad=0.05",
+                                    fc="white", ec=colour, lw=1.5))
+        ax.text(x, y, text, ha="center", va="center", fontsize=10, color="#222222")
+
+    def arrow(start, end, text, offset):
+        ax.add_patch(FancyArrowPatch(start, end, arrowstyle="-|>", mutation_scale=14, lw=1.3,
+                                     color=style.INK))
+        ax.text((start[0] + end[0]) / 2 + offset[0], (start[1] + end[1]) / 2 + offset[1], text,
+                ha="center", va="center", fontsize=9.5, color=style.INK)
+
+    arrow((4.6, 5.6), (5.4, 5.6), "$a_k$", (0.0, 0.35))
+    arrow((7.5, 4.5), (7.5, 2.7), "$p(t)$", (0.45, 0.0))
+    arrow((5.4, 1.6), (4.6, 1.6), "$y$", (0.0, 0.35))
+    arrow((2.5, 2.7), (2.5, 4.5), "$s_{k+1} = (e, \\dot e)$,\n$r_{k+1}$", (-1.25, 0.0))
+    return figure
 
 
 @style.styled
