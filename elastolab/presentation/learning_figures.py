@@ -8,13 +8,57 @@ Each function returns a :class:`matplotlib.figure.Figure` in the course style
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
 from . import style as style
 from ..model.trajectory import Trajectory
 from ..designs.dqn.ablation import last_third, last_third_median
 from ..designs.dqn.validation import NOISE_FLOOR
 
-__all__ = ["learning_curve", "corrections", "buffer_ablation", "generalisation", "table1"]
+__all__ = ["mdp_loop", "learning_curve", "training_log", "corrections", "buffer_ablation", "generalisation",
+           "table1"]
+
+
+@style.styled
+def mdp_loop():
+    """The agent-environment loop of chapter 3: what the agent sees, does and is paid, every 10 ms.
+
+    Four boxes in a cycle: the agent's network picks a correction a_k; the TCP follows
+    p = y_ref + a_k for one control step; the elastic load (eq. 7) moves; the tracking error
+    (e, e') and the reward r go back to the agent, which sees nothing else (not the time,
+    not the reference's acceleration).
+    """
+    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+    figure, ax = style.new_figure(5.0, 3.6, layout=None)
+    figure.subplots_adjust(0.01, 0.01, 0.99, 0.99)
+    ax.set_axis_off()
+    ax.grid(False)
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 7.2)
+    boxes = {  # centre, text
+        "agent": ((2.5, 5.6), "agent\n$Q(s, \\cdot\\,;\\theta)$, 2-48-101"),
+        "tcp": ((7.5, 5.6), "TCP holds\n$p = y_\\mathrm{ref} + a_k$\nfor 10 ms"),
+        "load": ((7.5, 1.6), "elastic load\n$m\\ddot y + d\\dot y + c y$\n$= d\\dot p + c p$"),
+        "error": ((2.5, 1.6), "tracking error\n$e = y_\\mathrm{ref} - y$\nreward $r_{k+1}$"),
+    }
+    for key, ((x, y), text) in boxes.items():
+        colour = style.color("dqn") if key == "agent" else style.INK
+        ax.add_patch(FancyBboxPatch((x - 2.0, y - 1.0), 4.0, 2.0, boxstyle="round,pad=0.05",
+                                    fc="white", ec=colour, lw=1.5))
+        ax.text(x, y, text, ha="center", va="center", fontsize=10, color="#222222")
+
+    def arrow(start, end, text, offset):
+        ax.add_patch(FancyArrowPatch(start, end, arrowstyle="-|>", mutation_scale=14, lw=1.3,
+                                     color=style.INK))
+        ax.text((start[0] + end[0]) / 2 + offset[0], (start[1] + end[1]) / 2 + offset[1], text,
+                ha="center", va="center", fontsize=9.5, color=style.INK)
+
+    arrow((4.6, 5.6), (5.4, 5.6), "$a_k$", (0.0, 0.35))
+    arrow((7.5, 4.5), (7.5, 2.7), "$p(t)$", (0.45, 0.0))
+    arrow((5.4, 1.6), (4.6, 1.6), "$y$", (0.0, 0.35))
+    arrow((2.5, 2.7), (2.5, 4.5), "$s_{k+1} = (e, \\dot e)$,\n$r_{k+1}$", (-1.25, 0.0))
+    return figure
 
 
 @style.styled
@@ -46,13 +90,54 @@ def learning_curve(log, x: str = "episode", best: bool = False, index: int = 0):
 
 
 @style.styled
+def training_log(log, index: int = 0):
+    """What a training run learns, on log scales: the episode cost (top) and the residuals (bottom).
+
+    ``log`` is a shipped ``training_log.json`` (plain numbers) or
+    :attr:`TrainingResult.log <elastolab.designs.dqn.training.TrainingResult>` (per-seed lists;
+    ``index`` picks the seed).  Top: minus the return of the exploring training episodes
+    (mean over the environment copies).  Bottom: the greedy policy's residual at the training
+    case as a fraction of solid's (1 - reduction), and the validation score (worst held-out
+    residual over its allowance: below the dashed line 1 every held-out case meets its target);
+    the ring marks the delivered network, the best validation score.
+    """
+    def values(key):
+        return np.array([e[key][index] if isinstance(e[key], list) else e[key] for e in log],
+                        dtype=float)
+
+    figure, (top, bottom) = style.new_figure(5.0, 4.6, nrows=2, sharex=True)
+    episodes = np.array([e["episode"] for e in log])
+    top.semilogy(episodes, -values("return"), color=style.INK, lw=1)
+    top.set_ylabel("episode cost $-G$")
+    training = 1.0 - values("training_case_reduction")
+    score = values("validation_score")
+    bottom.semilogy(episodes, training, color=style.color("dqn"), lw=1,
+                    label="residual / solid's at 0.4 s, 281 g")
+    bottom.semilogy(episodes, score, color=style.INK, lw=1, ls=":",
+                    label="validation score (held-out cases)")
+    i = int(np.argmin(score))
+    bottom.plot([episodes[i]], [score[i]], "o", mfc="none", ms=9, color=style.INK,
+                label="delivered network")
+    bottom.axhline(1.0, color=style.INK, lw=0.8, ls="--")
+    bottom.set_xlabel("training episode")
+    bottom.set_ylabel("ratio")
+    bottom.legend(loc="lower left", fontsize=8)
+    top.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))  # 2, 5, 10, 20, 50: a decade or two
+    top.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    for ax in (top, bottom):
+        ax.yaxis.set_minor_formatter(NullFormatter())
+    return figure
+
+
+@style.styled
 def corrections(reference: Trajectory, raw: Trajectory, smoothed: Trajectory,
-                feedforward: Trajectory | None = None):
+                feedforward: Trajectory | None = None, width: float = 7.0, height: float = 3.2):
     """The raw step correction p - y_ref and its degree-19 smoothing, in mm, over the motion.
 
     ``feedforward``, e.g. the FBC design, adds its own correction u - y_ref (dashed).
+    ``width`` and ``height`` in inches (narrower figures keep their text legible on phones).
     """
-    figure, ax = style.new_figure(7.0, 3.2)
+    figure, ax = style.new_figure(width, height)
     t = np.linspace(0.0, reference.duration, 801)
     ax.plot(t, 1e3 * (raw(t) - reference(t)), drawstyle="steps-post", color=style.color("dqn"),
             lw=1, label="raw correction p - y_ref")
@@ -92,14 +177,18 @@ def buffer_ablation(ablation: dict, threshold: float = 0.8):
 
 
 @style.styled
-def generalisation(sweep, floor: float = NOISE_FLOOR):
+def generalisation(sweep, floor: float = NOISE_FLOOR, stacked: bool = False):
     """Reduction (%) against motion time (281 g) and against plant mass (0.4 s), every method.
 
     ``sweep`` is a :class:`~elastolab.evaluation.generalisation.Sweep`.  Hollow markers: the residual is below
     ``floor`` (m/s^2, the testbed's noise floor), where methods cannot be told apart.
-    Reductions below -100 % are drawn at -100 %.
+    Reductions below -100 % are drawn at -100 %.  ``stacked``: the two panels one above
+    the other (legible on a phone) instead of side by side.
     """
-    figure, axes = style.new_figure(9.0, 3.6, ncols=2, sharey=True)
+    if stacked:
+        figure, axes = style.new_figure(5.0, 6.4, nrows=2, sharey=True)
+    else:
+        figure, axes = style.new_figure(9.0, 3.6, ncols=2, sharey=True)
     panels = ((axes[0], "time", np.asarray(sweep.times), sweep.time_residual, "motion time T (s)"),
               (axes[1], "mass", 1e3 * np.asarray(sweep.masses), sweep.mass_residual,
                "plant mass (g), designed for 281 g"))
@@ -116,7 +205,8 @@ def generalisation(sweep, floor: float = NOISE_FLOOR):
         ax.axhline(0.0, color=style.color("solid"), lw=1.2)
         ax.set_xlabel(xlabel)
         ax.set_ylim(-105, 105)
-    axes[0].set_ylabel("reduction vs solid (%)")
+    for ax in axes[:2 if stacked else 1]:
+        ax.set_ylabel("reduction vs solid (%)")
     axes[1].legend(loc="lower right", fontsize=8)
     style.mark_simulated(figure, "ideal plant" if sweep.plant == "ideal" else
                          f"virtual testbed, median of {sweep.runs} runs")
