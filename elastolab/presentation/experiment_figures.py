@@ -58,13 +58,28 @@ def figure_signals(recordings: dict, ideal: bool = False):
 
 
 @style.styled
-def figure_boxes(results: Results):
-    """Fig. 4 or 5: box plots of the residual, one panel per method (own scale each)."""
+def figure_boxes(results: Results, log: bool = False, floor: float | None = None):
+    """Fig. 4 or 5: box plots of the residual, one panel per method.
+
+    Parameters
+    ----------
+    results : Results
+        One experiment (:func:`elastolab.evaluation.experiments.run_experiment`).
+    log : bool
+        False: each panel has its own linear scale, as in the paper.  True: all
+        panels share one logarithmic scale, so that methods whose residuals
+        differ by decades (FBC's 0.2 m/s² against solid's 13) can be compared
+        panel to panel.
+    floor : float, optional
+        A residual (m/s²) drawn as a dotted line in every panel, e.g. the
+        sensor-noise floor below which no method can be told apart.
+    """
     n = len(results.methods)
     cols = 2 if n > 1 else 1
     rows = -(-n // cols)
     height = 2.6 * rows + 0.5
-    figure, axes = style.new_figure(6.0, height, layout=None, nrows=rows, ncols=cols, squeeze=False)
+    figure, axes = style.new_figure(6.0, height, layout=None, nrows=rows, ncols=cols, squeeze=False,
+                                    sharey=bool(log))
     figure.subplots_adjust(left=0.12, right=0.98, top=1 - 0.3 / height, bottom=0.75 / height,
                            hspace=0.55, wspace=0.25)
     if results.experiment == "time":
@@ -84,18 +99,34 @@ def figure_boxes(results: Results):
         ax.set_title(f"({letter}) {style.label(method)}", fontsize=10)
         ax.set_xlabel(xlabel, fontsize=9)
         ax.tick_params(labelsize=8)
-        ax.set_ylim(bottom=0)
+        if floor is not None:
+            ax.axhline(floor, color=style.INK, lw=0.9, ls=":")
+        if log:
+            ax.set_yscale("log")
+            ax.tick_params(labelleft=True)
+        else:
+            ax.set_ylim(bottom=0)
+    if floor is not None:
+        ax = axes.flat[n - 1]  # the last panel (solid in the paper's order) leaves room above it
+        ax.text(0.02, floor, " noise floor", transform=ax.get_yaxis_transform(), ha="left",
+                va="bottom", fontsize=8, color=style.INK)
     for ax in axes.flat[n:]:
         ax.set_visible(False)
-    figure.supylabel("max residual acceleration after arrival (m/s²)", fontsize=9, color=style.INK)
+    figure.supylabel("max residual acceleration after arrival (m/s²)"
+                     + (", log scale" if log else ""), fontsize=9, color=style.INK)
     style.mark_simulated(figure, _simulated_note(results.ideal, results.runs))
     return figure
 
 
 @style.styled
-def figure_mass_sweep(masses, sweep: dict, marks=()):
+def figure_mass_sweep(masses, sweep: dict, marks=(), log: bool = False, law: str = "|1 - m_d / m|"):
     """Residual against plant mass (ideal plant, designs for 281 g), and each method's
-    residual relative to solid against :func:`mismatch_factor`; ``marks`` (kg) drawn."""
+    residual relative to solid against :func:`mismatch_factor`; ``marks`` (kg) drawn.
+
+    ``log=True`` draws the residuals (top panel) on a logarithmic scale from
+    0.01 m/s² up: there a mismatch law that multiplies solid's residual is a
+    shift of solid's curve.  ``law`` labels the dotted law curve (mathtext allowed).
+    """
     figure, (top, bottom) = style.new_figure(6.0, 5.6, layout=None, nrows=2, sharex=True)
     figure.subplots_adjust(left=0.12, right=0.97, top=0.95, bottom=0.12, hspace=0.25)
     grams = 1e3 * np.asarray(masses)
@@ -107,7 +138,7 @@ def figure_mass_sweep(masses, sweep: dict, marks=()):
             bottom.plot(grams, values / sweep["solid"], color=style.color(method), lw=1.6,
                         dashes=dashes, label=style.label(method))
     factor = [mismatch_factor(PAPER.load.with_mass(m)) for m in masses]
-    bottom.plot(grams, factor, color=style.INK, lw=1, ls=":", label="|1 - m_d / m|")
+    bottom.plot(grams, factor, color=style.INK, lw=1, ls=":", label=law)
     bottom.axhline(1.0, color=style.INK, lw=0.8)
     for ax in (top, bottom):
         for mark in marks:
@@ -116,7 +147,13 @@ def figure_mass_sweep(masses, sweep: dict, marks=()):
         ax.legend(fontsize=8, ncols=2)
     top.text(1e3 * PAPER.load.mass, 0.97, " design mass", transform=top.get_xaxis_transform(),
              va="top", fontsize=8)
-    top.set(ylabel="residual (m/s²)", ylim=(0, None), title="T = 0.4 s, every design made for 281 g")
+    if log:
+        top.set_yscale("log")
+        top.set_ylim(0.01, 2.0 * max(float(np.max(v)) for v in sweep.values()))
+    else:
+        top.set_ylim(0, None)
+    top.set(ylabel="residual (m/s²)" + (", log" if log else ""),
+            title="T = 0.4 s, every design made for 281 g")
     bottom.set(xlabel="plant mass m (g)", ylabel="residual / solid's", ylim=(0, 3))
     style.mark_simulated(figure, _simulated_note(True))
     return figure
