@@ -34,7 +34,7 @@ def _simulated_note(ideal: bool, runs=None) -> str:
 def figure_signals(recordings: dict, ideal: bool = False):
     """Fig. 3: sensor II of each method against solid, areas I and II shaded."""
     others = [m for m in recordings if m != "solid"]
-    height = 2.2 * len(others) + 0.6
+    height = 1.9 * len(others) + 0.6
     figure, axes = style.new_figure(6.0, height, layout=None, nrows=len(others), sharex=True,
                                     squeeze=False)
     figure.subplots_adjust(left=0.12, right=0.97, top=1 - 0.35 / height, bottom=0.75 / height,
