@@ -17,6 +17,10 @@ from . import style
 
 __all__ = ["figure_signals", "figure_boxes", "figure_mass_sweep"]
 
+WIDTH = 5.0
+"""Figure width in inches: at 5 in (not 6) the labels stay legible when a phone shrinks the
+figure to its 390 px column."""
+
 
 def _letter(method: str, methods) -> str:
     """The paper's panel letter of ``method`` (a FBC damping, b FBC, c Double DQN, d solid)."""
@@ -35,7 +39,7 @@ def figure_signals(recordings: dict, ideal: bool = False):
     """Fig. 3: sensor II of each method against solid, areas I and II shaded."""
     others = [m for m in recordings if m != "solid"]
     height = 1.9 * len(others) + 0.6
-    figure, axes = style.new_figure(6.0, height, layout=None, nrows=len(others), sharex=True,
+    figure, axes = style.new_figure(WIDTH, height, layout=None, nrows=len(others), sharex=True,
                                     squeeze=False)
     figure.subplots_adjust(left=0.12, right=0.97, top=1 - 0.35 / height, bottom=0.75 / height,
                            hspace=0.35)
@@ -78,7 +82,7 @@ def figure_boxes(results: Results, log: bool = False, floor: float | None = None
     cols = 2 if n > 1 else 1
     rows = -(-n // cols)
     height = 2.6 * rows + 0.5
-    figure, axes = style.new_figure(6.0, height, layout=None, nrows=rows, ncols=cols, squeeze=False,
+    figure, axes = style.new_figure(WIDTH, height, layout=None, nrows=rows, ncols=cols, squeeze=False,
                                     sharey=bool(log))
     figure.subplots_adjust(left=0.12, right=0.98, top=1 - 0.3 / height, bottom=0.75 / height,
                            hspace=0.55, wspace=0.25)
@@ -127,8 +131,8 @@ def figure_mass_sweep(masses, sweep: dict, marks=(), log: bool = False, law: str
     0.01 m/s² up: there a mismatch law that multiplies solid's residual is a
     shift of solid's curve.  ``law`` labels the dotted law curve (mathtext allowed).
     """
-    figure, (top, bottom) = style.new_figure(6.0, 5.6, layout=None, nrows=2, sharex=True)
-    figure.subplots_adjust(left=0.12, right=0.97, top=0.95, bottom=0.12, hspace=0.25)
+    figure, (top, bottom) = style.new_figure(WIDTH, 5.6, layout=None, nrows=2, sharex=True)
+    figure.subplots_adjust(left=0.15, right=0.97, top=0.95, bottom=0.12, hspace=0.25)
     grams = 1e3 * np.asarray(masses)
     for method, values in sweep.items():
         dashes = (4, 2) if method == "fbc" else ()
