@@ -12,14 +12,10 @@ Every expected value is computed here with the package, never written down.
 
 from __future__ import annotations
 
-import numpy as np
-
-from ..designs.registry import design
-from ..evaluation.analysis import first_crossing, stiffness_error_for_reduction
-from ..evaluation.metrics import residual_acceleration
+from ..evaluation import analysis
+from ..evaluation.analysis import stiffness_error_for_reduction
 from ..model.load import ElasticLoad
 from ..model.scenario import PAPER
-from ..model.trajectory import rest_to_rest
 from .exercises import Exercise
 from .shared import LOAD, residual_for
 
@@ -42,30 +38,15 @@ def mismatch_ratio(plant: ElasticLoad = MISMATCHED_PLANT, method: str = "fbc",
 
 
 def break_even_mass(method: str = "dqn", duration: float = PAPER.duration, step: float = 0.005) -> float:
-    """Heaviest plant mass (kg) below the design mass at which ``method``'s residual reaches solid's.
-
-    ``method`` is designed once for :data:`LOAD` (281 g); the ideal plant carries
-    lighter masses, scanned down from 281 g in steps of ``step`` kg; the first
-    sign change of residual(method) - residual(solid) is refined by Brent's method.
+    """Heaviest plant mass (kg) below 281 g at which ``method`` (designed for :data:`LOAD`) does no
+    better than solid: :func:`elastolab.evaluation.analysis.break_even_mass`.
 
     Examples
     --------
     >>> round(1e3 * break_even_mass("fbc"), 1)   # the law says m_d / 2 = 140.5 g
     140.5
     """
-    reference = rest_to_rest(PAPER.distance, duration)
-    u, solid = design(method, reference, LOAD), design("solid", reference, LOAD)
-
-    def excess(masses):
-        plants = [LOAD.with_mass(m) for m in np.atleast_1d(masses)]
-        n = len(plants)
-        return (np.atleast_1d(residual_acceleration([u] * n, plants))
-                - np.atleast_1d(residual_acceleration([solid] * n, plants)))
-
-    mass = first_crossing(excess, np.arange(LOAD.mass, step, -step), xtol=1e-7)
-    if mass is None:
-        raise ValueError(f"{method} beats solid at every mass down to {step} kg")
-    return mass
+    return analysis.break_even_mass(method, duration, step, design_load=LOAD)
 
 
 EXERCISES = (

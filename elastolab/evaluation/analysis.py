@@ -23,7 +23,7 @@ from ..model.trajectory import rest_to_rest
 from .metrics import reduction, residual_acceleration
 
 __all__ = ["first_crossing", "mass_sweep", "mismatch_factor", "stiffness_error_for_reduction",
-           "fbc_break_even_mass"]
+           "break_even_mass", "fbc_break_even_mass"]
 
 
 def first_crossing(f, grid, xtol: float = 1e-9):
@@ -130,31 +130,44 @@ def stiffness_error_for_reduction(target: float = 0.85, method: str = "fbc_dampi
     return brentq(excess, -0.5, 0.0, xtol=1e-8), brentq(excess, 0.0, 0.5, xtol=1e-8)
 
 
+def break_even_mass(method: str, duration: float = PAPER.duration, step: float = 0.005,
+                    design_load: ElasticLoad = PAPER.load, distance: float = PAPER.distance) -> float:
+    """Heaviest plant mass below the design mass at which ``method``'s residual equals solid's, in kg.
+
+    ``method`` is designed once for ``design_load``; the plant carries a
+    lighter mass.  Going lighter from the design mass in steps of ``step`` kg,
+    the first sign change of residual(method) - residual(solid) is refined by
+    Brent's method.
+
+    Examples
+    --------
+    >>> round(break_even_mass("fbc"), 3)   # the |1 - m_d/m_p| law: m_d / 2
+    0.141
+    """
+    step = check.positive("step", step, "kg")
+    reference = rest_to_rest(distance, duration)
+    u, solid = design(method, reference, design_load), design("solid", reference, design_load)
+
+    def excess(masses):
+        plants = [design_load.with_mass(m) for m in np.atleast_1d(masses)]
+        n = len(plants)
+        return (np.atleast_1d(residual_acceleration([u] * n, plants))
+                - np.atleast_1d(residual_acceleration([solid] * n, plants)))
+
+    mass = first_crossing(excess, np.arange(design_load.mass, step, -step), xtol=1e-7)
+    if mass is None:
+        raise ValueError(f"duration {duration} s: {method} beats solid for every mass down to {step} kg")
+    return mass
+
+
 def fbc_break_even_mass(duration: float = PAPER.duration, step: float = 0.005,
                         design_load: ElasticLoad = PAPER.load,
                         distance: float = PAPER.distance) -> float:
-    """Heaviest plant mass below the design mass at which FBC's residual equals solid's, in kg.
-
-    FBC is designed for ``design_load``; the plant carries a lighter mass.
-    Going lighter from the design mass in steps of ``step`` kg, the first
-    sign change of residual(FBC) - residual(solid) is refined by Brent's method.
+    """:func:`break_even_mass` of FBC, in kg (chapter 2: when is FBC worse than nothing?).
 
     Examples
     --------
     >>> round(fbc_break_even_mass(), 3)
     0.141
     """
-    step = check.positive("step", step, "kg")
-    reference = rest_to_rest(distance, duration)
-    fbc, solid = design("fbc", reference, design_load), design("solid", reference, design_load)
-
-    def excess(masses):
-        plants = [design_load.with_mass(m) for m in np.atleast_1d(masses)]
-        n = len(plants)
-        return (np.atleast_1d(residual_acceleration([fbc] * n, plants))
-                - np.atleast_1d(residual_acceleration([solid] * n, plants)))
-
-    mass = first_crossing(excess, np.arange(design_load.mass, step, -step), xtol=1e-7)
-    if mass is None:
-        raise ValueError(f"duration {duration} s: FBC beats solid for every mass down to {step} kg")
-    return mass
+    return break_even_mass("fbc", duration, step, design_load, distance)
