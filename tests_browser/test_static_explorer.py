@@ -47,7 +47,8 @@ def _figure_state(explorer) -> str:
 
 
 def test_the_book_has_explorers():
-    assert len(explorer_pages()) >= 3
+    # chapter 1 (mass, motion time, stiffness, damping) and chapter 2 (and the design mass)
+    assert {"chapters/01_base_excited_mass.html", "chapters/02_differential_flatness.html"} <= set(explorer_pages())
 
 
 @pytest.mark.parametrize("path", explorer_pages())
