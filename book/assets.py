@@ -75,6 +75,20 @@ def _copy_a11y(dest: Path) -> None:
     shutil.copy2(ROOT / "book" / "a11y.js", dest / "a11y.js")
 
 
+def _write_favicon_ico(dest: Path) -> None:
+    """/favicon.ico, drawn like book/favicon.svg: the page that redirects to the intro (index.html)
+    links no icon, so browsers ask for /favicon.ico (a 404 in the console without it)."""
+    from PIL import Image, ImageDraw  # Pillow comes with matplotlib
+
+    icon = Image.new("RGBA", (32, 32), (0, 0, 0, 0))
+    draw = ImageDraw.Draw(icon)
+    draw.rounded_rectangle((6, 1, 26, 5), radius=1, fill="#555555")
+    draw.line([(16, 5), (16, 8), (10, 10), (22, 13), (10, 16), (22, 19), (16, 21), (16, 23)],
+              fill="#0072b2", width=2, joint="curve")
+    draw.rounded_rectangle((8, 23, 24, 31), radius=2, fill="#e69f00")
+    icon.save(dest, format="ICO", sizes=[(32, 32)])
+
+
 def main() -> int:
     if not NODE_MODULES.is_dir():
         print("node_modules/ is missing: run `npm ci` first (the Makefile does).", file=sys.stderr)
@@ -83,6 +97,7 @@ def main() -> int:
     _copy_mathjax(EXTRA / "mathjax")
     _copy_explorer(EXTRA / "explorer")
     _copy_a11y(EXTRA / "a11y")
+    _write_favicon_ico(EXTRA / "favicon.ico")
     install_viewer(EXTRA)  # meshcat/main.min.js from the meshcat wheel
     print(f"book assets copied into {EXTRA.relative_to(ROOT)}/")
     return 0
