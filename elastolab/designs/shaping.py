@@ -58,6 +58,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -173,6 +174,23 @@ def _ei_conditions(x, zeta, tolerance):
             low.real, low.imag, high.real, high.imag]
 
 
+@functools.lru_cache(maxsize=256)
+def _ei_solution(zeta: float, tolerance: float) -> tuple[float, float, float, float]:
+    """A_1, A_3, t_2, t_3 (times in units of 1 / w_n) of the EI shaper, from the undamped
+    closed form (cached: the design load's damping ratio changes seldom)."""
+    theta = math.acos(-(1.0 - tolerance) / (1.0 + tolerance))  # undamped zeros: w t_2 = theta
+    x0 = [(1.0 + tolerance) / 4.0, (1.0 + tolerance) / 4.0, math.pi, 2.0 * math.pi,
+          theta / math.pi, 2.0 - theta / math.pi]
+    solution = root(_ei_conditions, x0, args=(zeta, tolerance), method="hybr", tol=1e-14)
+    residual = np.max(np.abs(_ei_conditions(solution.x, zeta, tolerance)))
+    a1, a3, t2, t3, w_low, w_high = solution.x
+    plausible = min(a1, a3, 1.0 - a1 - a3) > 0.0 and 0.0 < t2 < t3 and w_low < 1.0 < w_high
+    if residual > 1e-12 or not plausible:
+        raise ValueError(f"the EI conditions could not be solved for damping ratio {zeta:g} "
+                         f"and tolerance {tolerance:g} (largest residual {residual:.2g})")
+    return float(a1), float(a3), float(t2), float(t3)
+
+
 def ei_shaper(load: ElasticLoad, tolerance: float = EI_TOLERANCE) -> Shaper:
     """Extra-insensitive shaper with vibration ``tolerance`` at the design frequency.
 
@@ -197,17 +215,8 @@ def ei_shaper(load: ElasticLoad, tolerance: float = EI_TOLERANCE) -> Shaper:
         raise ValueError(f"tolerance must be in (0, 0.5) (fraction of the unshaped vibration); got {tolerance}")
     if zeta > 0.25:
         raise ValueError(f"the EI shaper is solved here for design damping ratios <= 0.25; got {zeta:g}")
-    theta = math.acos(-(1.0 - tolerance) / (1.0 + tolerance))  # undamped zeros: w t_2 = theta
     scale = period * math.sqrt(1.0 - zeta * zeta)  # the undamped period 2 pi / w_n
-    x0 = [(1.0 + tolerance) / 4.0, (1.0 + tolerance) / 4.0, math.pi, 2.0 * math.pi,
-          theta / math.pi, 2.0 - theta / math.pi]
-    solution = root(_ei_conditions, x0, args=(zeta, tolerance), method="hybr", tol=1e-14)
-    residual = np.max(np.abs(_ei_conditions(solution.x, zeta, tolerance)))
-    a1, a3, t2, t3, w_low, w_high = solution.x
-    plausible = min(a1, a3, 1.0 - a1 - a3) > 0.0 and 0.0 < t2 < t3 and w_low < 1.0 < w_high
-    if residual > 1e-12 or not plausible:
-        raise ValueError(f"the EI conditions could not be solved for damping ratio {zeta:g} "
-                         f"and tolerance {tolerance:g} (largest residual {residual:.2g})")
+    a1, a3, t2, t3 = _ei_solution(zeta, tolerance)
     to_seconds = scale / (2.0 * math.pi)  # times were in units of 1 / w_n
     return Shaper("ei", (a1, 1.0 - a1 - a3, a3), (0.0, t2 * to_seconds, t3 * to_seconds))
 
@@ -241,16 +250,18 @@ def residual_vibration(shaper: Shaper, natural_frequency, damping_ratio) -> np.n
 
 
 def _compose(coefficients: np.ndarray, alpha: float, beta: float) -> np.ndarray:
-    """Coefficients of p(alpha + beta s) for ascending ``coefficients`` of p (exact algebra)."""
-    n = coefficients.size
-    out = np.zeros(n)
-    for m, c in enumerate(coefficients):
-        if c == 0.0:
-            continue
-        j = np.arange(m + 1)
-        binomial = np.array([math.comb(m, k) for k in j], dtype=float)
-        out[: m + 1] += c * binomial * alpha ** (m - j) * beta**j
-    return out
+    """Coefficients of p(alpha + beta s) for ascending ``coefficients`` of p (exact algebra):
+    out_j = sum_m c_m C(m, j) alpha^(m - j) beta^j."""
+    binomial, gap, j = _binomials(coefficients.size)
+    return coefficients @ (binomial * alpha**gap * beta**j)
+
+
+@functools.lru_cache(maxsize=None)
+def _binomials(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """C(m, j), max(m - j, 0) and j for m, j < n (C is 0 above the diagonal)."""
+    m = np.arange(n)
+    binomial = np.array([[math.comb(i, k) for k in m] for i in m], dtype=float)
+    return binomial, np.maximum(np.subtract.outer(m, m), 0), m
 
 
 def shape(reference: Trajectory, shaper: Shaper, name: str = "") -> Trajectory:

@@ -89,6 +89,9 @@ class CorrectionDynamics:
         transition = expm(augmented * h)
         self.phi, self.gamma = transition[:2, :2], transition[:2, 2]
         self.output = np.array([[a0, a1], [-a1 * a0, a0 - a1 * a1]])  # (dy, dy') from dx
+        # The same two maps on the stacked state z = (dx, a), N rows of 3 (one matmul a step):
+        self.state_transition = np.vstack([self.phi.T, self.gamma])  # dx_{k+1} = z_k @ this
+        self.state_output = np.vstack([self.output.T, [0.0, a1]])     # (dy, dy') = z @ this
         # Output of the free deviation j = 1..S steps after T (the TCP holds the goal).
         powers = [np.linalg.matrix_power(self.phi, j) for j in range(1, self.settling_steps + 1)]
         self.settling_output = np.array([self.output @ p for p in powers]).reshape(-1, 2, 2)
@@ -98,15 +101,13 @@ class CorrectionDynamics:
             [reference(self.times) - response.position,
              reference(self.times, 1) - response.velocity], axis=-1)
 
-    def advance(self, deviation: np.ndarray, correction: np.ndarray) -> np.ndarray:
-        """dx after one control step with corrections ``correction`` (N,) held; dx (N, 2)."""
-        return deviation @ self.phi.T + correction[:, None] * self.gamma
+    def advance(self, state: np.ndarray) -> np.ndarray:
+        """dx (N, 2) after one control step from states z = (dx, a) (N, 3), a held."""
+        return state @ self.state_transition
 
-    def error(self, k: int, deviation: np.ndarray, correction: np.ndarray) -> np.ndarray:
-        """(e, e') in (m, m/s) at t_k for deviations (N, 2) with ``correction`` (N,) applied."""
-        dy = deviation @ self.output.T
-        dy[:, 1] += self.feedthrough * correction
-        return self.base_error[k] - dy
+    def error(self, k: int, state: np.ndarray) -> np.ndarray:
+        """(e, e') in (m, m/s) at t_k for states z = (dx, a) (N, 3), a applied."""
+        return self.base_error[k] - state @ self.state_output
 
     def settling_error(self, deviation: np.ndarray) -> np.ndarray:
         """(e, e') at T + j h, j = 1..S, with the TCP at the goal: shape (N, S, 2)."""

@@ -31,6 +31,7 @@ def q_values(weights: dict, obs: np.ndarray) -> np.ndarray:
     >>> q_values(w, np.array([[[1.0, -2.0]]])).tolist()
     [[[0.0, 0.0, 0.0]]]
     """
+    obs = np.asarray(obs).astype(weights["w1"].dtype, copy=False)  # float32, as trained
     hidden = np.maximum(obs @ weights["w1"] + weights["b1"], 0.0)
     return hidden @ weights["w2"] + weights["b2"]
 

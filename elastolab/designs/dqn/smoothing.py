@@ -30,11 +30,11 @@ high-frequency content instead.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 from numpy.polynomial import legendre, polynomial
-from scipy.linalg import solve_triangular
 
 from ... import _validation as check
 from ...model.simulator import ExactSolution
@@ -169,10 +169,21 @@ def smooth_corrections(reference: Trajectory, corrections, control_step: float,
 
 
 class _Fit:
-    """The constrained least-squares fit on one quadrature grid (see the module docstring).
+    """The constrained least-squares fit for profiles sampled on one quadrature grid.
 
-    The fit is P = rest + sum_j r_j basis_j; :meth:`coefficients` gives r for
-    sampled profiles, :meth:`trajectories` turns r into trajectories.
+    The fit is P = rest + sum_j r_j basis_j (see the module docstring), with
+    every series a shifted Legendre series in x = 2 s - 1 held as its
+    coefficient array (power-basis coefficients of a degree-19 fit reach 1e9
+    and lose the end conditions to round-off).  The basis is orthonormal on
+    [0, T] (:func:`_basis`), so the normal equations are exact and well
+    conditioned without a QR of the tall sample matrix:
+
+        (T I + jerk_weight (2/T)^6 T K) r = int basis (p - rest) dt - jerk term of rest,
+
+    with K the basis' Gram matrix of third derivatives in x.  The integral of
+    the profile p is Gauss-Legendre quadrature on every piece, exact for
+    polynomial pieces; the others are closed forms.  :meth:`coefficients`
+    gives r for sampled profiles, :meth:`trajectories` turns r into trajectories.
     """
 
     def __init__(self, t0, t1, breakpoints, profile_degree, degree, pinned, jerk_weight, start,
@@ -182,42 +193,68 @@ class _Fit:
         jerk_weight = check.non_negative("jerk_weight", jerk_weight, "s^6")
         start, goal = check.finite("start", start, "m"), check.finite("goal", goal, "m")
         self.t0, self.duration = t0, t1 - t0
-        # Shifted Legendre series in s (well conditioned; power-basis coefficients of a
-        # degree-19 fit reach 1e9 and lose the end conditions to round-off).
-        x = legendre.Legendre([0.5, 0.5])  # s = (x + 1) / 2 on the Legendre interval x in [-1, 1]
-        window = (x * (1 - x)) ** (self.pinned + 1)
-        beta = polynomial.Polynomial(rest_to_rest_shape(2 * self.pinned + 1))
-        self.rest = start + (goal - start) * beta(x)
-        free = self.degree - 2 * (self.pinned + 1)
-        self.basis = [window * legendre.Legendre.basis(j) for j in range(free + 1)]
-        nodes, weights = legendre.leggauss((self.degree + profile_degree) // 2 + 1)
+        beta, self.basis, jerk_gram = _basis(self.degree, self.pinned)
+        self.rest = start * np.eye(1, self.degree + 1)[0] + (goal - start) * beta
+        nodes, weights = _gauss((self.degree + profile_degree) // 2 + 1)
         b = np.asarray(breakpoints, dtype=float)
         self.t = (b[:-1, None] + 0.5 * (nodes[None, :] + 1.0) * np.diff(b)[:, None]).ravel()
         xi = 2.0 * (self.t - t0) / self.duration - 1.0
-        self.root = np.sqrt((0.5 * weights[None, :] * np.diff(b)[:, None]).ravel())
-        matrix = np.stack([f(xi) for f in self.basis], 1) * self.root[:, None]
-        self.offset = self.rest(xi) * self.root
-        self.rest_jerk = np.zeros(0)
-        if jerk_weight > 0.0:  # int (P''')^2 dt by Gauss-Legendre in x, exact for degree <= 2n - 1
-            xj, wj = legendre.leggauss(self.degree)
-            root = (np.sqrt(wj * self.duration / 2.0) * (2.0 / self.duration) ** 3
-                    * math.sqrt(jerk_weight))
-            jerk_rows = np.stack([f.deriv(3)(xj) for f in self.basis], 1) * root[:, None]
-            matrix = np.vstack([matrix, jerk_rows])
-            self.rest_jerk = self.rest.deriv(3)(xj) * root
-        q, r = np.linalg.qr(matrix)  # least squares: r = solve @ target
-        self.solve = solve_triangular(r, q.T)
+        dt = (0.5 * weights[None, :] * np.diff(b)[:, None]).ravel()  # int f dt = sum f(t) dt
+        jerk = jerk_weight * (2.0 / self.duration) ** 6 * self.duration  # int (P''')^2 dt per x unit
+        normal = self.duration * np.eye(len(self.basis)) + jerk * jerk_gram[1:, 1:]
+        inverse = np.linalg.inv(normal)  # 14 x 14, condition near 1
+        self.solve = inverse @ (legendre.legvander(xi, self.degree) * dt[:, None] @ self.basis.T).T
+        rest_projection = self.duration * (self.basis * _legendre_norms(self.degree)) @ self.rest
+        self.offset = -inverse @ (rest_projection + jerk * jerk_gram[1:, 0])
 
     def coefficients(self, samples: np.ndarray) -> np.ndarray:
         """r (N, basis) of the fits of sampled profiles ``samples`` (len(t), N)."""
-        target = samples * self.root[:, None] - self.offset[:, None]
-        jerk = np.broadcast_to(-self.rest_jerk[:, None], (self.rest_jerk.size, target.shape[1]))
-        return (self.solve @ np.vstack([target, jerk])).T
+        return (self.solve @ samples).T + self.offset
 
     def trajectories(self, coefficients: np.ndarray) -> list[Trajectory]:
         """The fits with coefficients r (N, basis) as N trajectories."""
-        return [_as_trajectory(self.rest + sum(c * f for c, f in zip(row, self.basis)),
-                               self.t0, self.duration, self.degree) for row in coefficients]
+        series = self.rest + np.asarray(coefficients) @ self.basis
+        return [_as_trajectory(row, self.t0, self.duration) for row in series]
+
+
+@functools.lru_cache(maxsize=None)
+def _gauss(nodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes and weights on [-1, 1] (cached: the fit of every motion time uses
+    the same few)."""
+    return legendre.leggauss(nodes)
+
+
+def _legendre_norms(degree: int) -> np.ndarray:
+    """int_0^1 L_k(2 s - 1)^2 ds = 1 / (2 k + 1), k = 0 .. degree."""
+    return 1.0 / (2.0 * np.arange(degree + 1) + 1.0)
+
+
+@functools.lru_cache(maxsize=None)
+def _basis(degree: int, pinned: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The Legendre coefficients (length ``degree`` + 1) of the fit's series, for one (degree,
+    pinned): the rest-to-rest shape beta; by rows, a basis of the free part orthonormal on
+    s in [0, 1]; and the Gram matrix int_0^1 f''' g''' ds of [beta, basis...] (derivatives in x).
+
+    The free part is (s (1 - s))^(pinned + 1) r(s) with r of degree
+    ``degree`` - 2 (``pinned`` + 1), spanned by that window times L_j and
+    orthonormalised here once (Cholesky of the exact Gram matrix).
+    """
+    s = legendre.Legendre([0.5, 0.5])  # s = (x + 1) / 2 on the Legendre interval x in [-1, 1]
+    window = (s * (1 - s)) ** (pinned + 1)
+    beta = polynomial.Polynomial(rest_to_rest_shape(2 * pinned + 1))(s)
+    free = degree - 2 * (pinned + 1)
+    rows = [beta] + [window * legendre.Legendre.basis(j) for j in range(free + 1)]
+    series = np.zeros((len(rows), degree + 1))
+    for row, polynomial_ in zip(series, rows):
+        row[:polynomial_.coef.size] = polynomial_.coef
+    gram = (series[1:] * _legendre_norms(degree)) @ series[1:].T
+    basis = np.linalg.solve(np.linalg.cholesky(gram), series[1:])  # basis N basis^T = I
+    series = np.vstack([series[0], basis])
+    third = legendre.legder(series.T, 3).T
+    jerk_gram = (third * _legendre_norms(degree - 3)) @ third.T
+    for array in (series, jerk_gram):
+        array.setflags(write=False)
+    return series[0], series[1:], jerk_gram
 
 
 class CorrectionFit(_Fit):
@@ -242,21 +279,19 @@ class CorrectionFit(_Fit):
                          reference.degree, degree, pinned, jerk_weight, reference.start,
                          reference.goal)
         self.steps = steps
-        self.step_of_sample = np.searchsorted(self.breakpoints, self.t, side="right") - 1
-        self.reference_samples = reference(self.t)
+        step_of_sample = np.searchsorted(self.breakpoints, self.t, side="right") - 1
+        self.offset = self.offset + self.solve @ reference(self.t)  # the fit of a = 0
+        self.solve = np.stack([np.bincount(step_of_sample, row, steps) for row in self.solve])
 
     def correction_coefficients(self, corrections) -> np.ndarray:
         """r (N, basis) of the smoothed profiles of corrections (N, K) or (K,), in m."""
         corrections = np.atleast_2d(np.asarray(corrections, dtype=float))
         _step_breakpoints_match(corrections, self.steps)
-        samples = self.reference_samples[:, None] + corrections.T[self.step_of_sample]
-        return self.coefficients(samples)
+        return self.coefficients(corrections.T)  # r is affine in the step values a_k
 
     def basis_trajectories(self) -> list[Trajectory]:
         """[rest, basis_0, basis_1, ...] as trajectories: every fit is rest + sum_j r_j basis_j."""
-        zero = legendre.Legendre([0.0])
-        return [_as_trajectory(f, self.t0, self.duration, self.degree)
-                for f in [self.rest] + [zero + f for f in self.basis]]
+        return [_as_trajectory(f, self.t0, self.duration) for f in [self.rest, *self.basis]]
 
 
 def _step_breakpoints_match(corrections: np.ndarray, steps: int) -> None:
@@ -265,18 +300,29 @@ def _step_breakpoints_match(corrections: np.ndarray, steps: int) -> None:
                          f"got shape {corrections.shape}")
 
 
-def _as_trajectory(series: legendre.Legendre, t0: float, duration: float, degree: int,
-                   pieces: int = 8) -> Trajectory:
-    """``series`` (in x = 2 (t - t0) / duration - 1) as ``pieces`` Taylor-expanded pieces.
+def _as_trajectory(series: np.ndarray, t0: float, duration: float, pieces: int = 8) -> Trajectory:
+    """The Legendre series ``series`` (in x = 2 (t - t0) / duration - 1) as ``pieces``
+    Taylor-expanded pieces.
 
     Short pieces keep the local power-basis coefficients of order one, so the
     pinned end values survive round-off (to ~1e-15 m).
     """
     breakpoints = t0 + duration * np.linspace(0.0, 1.0, pieces + 1)
+    return Trajectory(breakpoints, np.einsum("i,ipj->pj", series, _taylor(series.size - 1, pieces)),
+                      name="dqn")
+
+
+@functools.lru_cache(maxsize=None)
+def _taylor(degree: int, pieces: int) -> np.ndarray:
+    """(degree + 1, pieces, degree + 1): row i holds the Taylor coefficients
+    L_i^(j)(left) step^j / j! of the Legendre polynomial L_i at the left end of every piece."""
     left = np.linspace(-1.0, 1.0, pieces + 1)[:-1]
     step = 2.0 / pieces
+    series = np.eye(degree + 1)  # column i: L_i
     columns = []
-    for j in range(degree + 1):  # Taylor coefficient j of every piece: f^(j)(left) step^j / j!
-        columns.append(series(left) * step**j / math.factorial(j))
-        series = series.deriv()
-    return Trajectory(breakpoints, np.stack(columns, axis=1), name="dqn")
+    for j in range(degree + 1):
+        columns.append(legendre.legval(left, series) * step**j / math.factorial(j))
+        series = legendre.legder(series)
+    table = np.stack(columns, axis=-1)
+    table.setflags(write=False)
+    return table

@@ -125,28 +125,38 @@ class VectorElasticHandling:
         object displaced from the reference and moving; default: at rest.
         """
         self.k = 0
-        self.correction = np.zeros(self.num_envs)
-        self.deviation = np.zeros((self.num_envs, 2))
+        self.state = np.zeros((self.num_envs, 3))  # z = (dx, a): deviation and held correction
         if errors is not None:
             errors = np.broadcast_to(np.asarray(errors, dtype=float), (self.num_envs, 2))
-            self.deviation = np.linalg.solve(self.model.output, -errors.T).T  # e = -output dx
-        return self._observe(self.model.error(0, self.deviation, self.correction))
+            self.state[:, :2] = np.linalg.solve(self.model.output, -errors.T).T  # e = -output dx
+        return self._observe(self.model.error(0, self.state))
+
+    @property
+    def deviation(self) -> np.ndarray:
+        """dx (num_envs, 2): the state's deviation from the uncorrected reference's response."""
+        return self.state[:, :2].copy()
+
+    @property
+    def correction(self) -> np.ndarray:
+        """a (num_envs,) in m: the correction applied in the last step (0 after reset)."""
+        return self.state[:, 2].copy()
 
     def step(self, actions) -> tuple[np.ndarray, np.ndarray, bool]:
         """Apply action indices (num_envs,) in 0..100; returns (obs, reward, done)."""
         if self.k >= self.steps:
             raise ValueError("the episode has ended; call reset() first")
         a = ACTIONS[np.asarray(actions)]
-        model = self.model
-        self.deviation = model.advance(self.deviation, a)
+        model, state = self.model, self.state
+        state[:, 2] = a
+        state[:, :2] = model.advance(state)
         self.k += 1
         done = self.k == self.steps
-        error = model.error(self.k, self.deviation, a)
+        error = model.error(self.k, state)
         reward = -np.abs(error).sum(axis=1) - ACTION_PENALTY * np.abs(a)
         if done:
-            reward -= np.abs(model.settling_error(self.deviation)).sum(axis=(1, 2))
-            error = model.error(self.k, self.deviation, np.zeros_like(a))  # TCP at the goal
-        self.correction = a
+            reward -= np.abs(model.settling_error(state[:, :2])).sum(axis=(1, 2))
+            state[:, 2] = 0.0  # the TCP at the goal
+            error = model.error(self.k, state)
         return self._observe(error), reward, done
 
     def _observe(self, error: np.ndarray) -> np.ndarray:
