@@ -12,7 +12,6 @@ from ..evaluation.comparison import comparison
 from ..evaluation.experiments import EXPERIMENTS, available_methods, run_experiment, signals
 from ..evaluation.testbed import IDEAL, VIRTUAL_TESTBED
 from ..model.scenario import PAPER
-from ..presentation.experiment_figures import figure_boxes, figure_signals
 from ..presentation.tables import comparison_table
 from .._output import atomic_directory, check_output
 from .options import options
@@ -46,6 +45,8 @@ def compare(experiment: str = "all", runs: int = PAPER.runs, ideal: bool = False
                          f"table (experiment 'all'); got {list(shown)}")
     target = check_output(out, "out", force)
     from tqdm.auto import tqdm
+
+    from ..presentation.experiment_figures import figure_boxes, figure_signals  # matplotlib, 1 s
 
     began = time.perf_counter()
     wanted = EXPERIMENTS if experiment == "all" else (experiment,)

@@ -42,7 +42,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import curve_fit
-from scipy.signal import find_peaks
 
 from .. import _validation as check
 from ..designs.registry import design
@@ -281,6 +280,8 @@ def logarithmic_decrement(t, acceleration, mass, noise: float | None = None) -> 
     noise = check.non_negative("noise", noise, "m/s^2")
     dt = float(np.median(np.diff(t)))
     period = 2.0 * math.pi / frequency
+    from scipy.signal import find_peaks  # here: scipy.signal takes 1.4 s to import
+
     index, _ = find_peaks(a, distance=max(1, int(0.7 * period / dt)), height=20.0 * noise)
     index = index[(index > 0) & (index < a.size - 1)]
     if index.size < 3:

@@ -12,9 +12,10 @@ from __future__ import annotations
 
 import functools
 import io
+from typing import TYPE_CHECKING
 
-import matplotlib
-from matplotlib.figure import Figure
+if TYPE_CHECKING:  # matplotlib is imported where a figure is drawn (1 s): tables need no figure
+    from matplotlib.figure import Figure
 
 __all__ = ["METHOD_COLORS", "METHOD_LABELS", "COLOR_NAMES", "color", "color_int", "color_name", "label",
            "styled", "new_figure", "png_bytes", "mark_simulated"]
@@ -100,6 +101,8 @@ def styled(draw):
 
     @functools.wraps(draw)
     def wrapper(*args, **kwargs):
+        import matplotlib
+
         with matplotlib.rc_context(_RC):
             return draw(*args, **kwargs)
 
@@ -112,6 +115,8 @@ def new_figure(width: float = 6.0, height: float = 4.0, layout="constrained", **
     ``layout=None`` leaves the margins to ``figure.subplots_adjust``: cheaper
     to draw, for figures whose layout is known in advance.
     """
+    from matplotlib.figure import Figure
+
     figure = Figure(figsize=(width, height), layout=layout)
     axes = figure.subplots(**subplots)
     for ax in figure.axes:
