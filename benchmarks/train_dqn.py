@@ -169,6 +169,7 @@ def sb3_recipe(seeds, smoke):
     import torch
     from stable_baselines3 import DQN as SB3DQN
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.logger import Logger
     from stable_baselines3.common.vec_env import DummyVecEnv
 
     from elastolab import TESTBED  # importing elastolab registers the environment
@@ -223,6 +224,7 @@ def sb3_recipe(seeds, smoke):
             exploration_final_eps=config.exploration_min,
             exploration_fraction=min(1.0, decay / config.episodes),
             policy_kwargs=dict(net_arch=[48]), seed=seed, device="cpu", verbose=0)
+        model.set_logger(Logger(folder=None, output_formats=[]))  # SB3's default makes /tmp/SB3-*
         callback = Validate()
         began = time.perf_counter()
         model.learn(total_timesteps=budget, callback=callback)

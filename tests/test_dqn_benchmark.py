@@ -4,23 +4,27 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "train_dqn.py"
 
 
-@pytest.mark.parametrize("modes, expected", [
-    (["--goal"], ["dqn:", "dqn_markov:", "target met on the ideal plant"]),
-    (["--table1", "--ablation", "--threads", "--sweep"],
-     ["Table 1 settings", "replay buffer ablation", "gradient step", "generalisation_ideal"]),
-    (["--sb3-recipe"], ["SB3 / elastolab wall time"]),
-])
-def test_benchmark_smoke_modes_run(modes, expected, tmp_path):
-    out = subprocess.run([sys.executable, str(SCRIPT), "--smoke", *modes], capture_output=True,
+MODES = {  # mode: what its output must say
+    "--goal": ["dqn:", "dqn_markov:", "target met on the ideal plant"],
+    "--table1": ["Table 1 settings"],
+    "--ablation": ["replay buffer ablation"],
+    "--threads": ["gradient step"],
+    "--sweep": ["generalisation_ideal"],
+    "--sb3-recipe": ["SB3 / elastolab wall time"],
+}
+
+
+def test_benchmark_smoke_modes_run(tmp_path):
+    # One process for every mode: torch and its compiler stack take ~9 s to import.
+    out = subprocess.run([sys.executable, str(SCRIPT), "--smoke", *MODES], capture_output=True,
                          text=True, cwd=tmp_path, timeout=600)
     assert out.returncode == 0, out.stderr[-2000:]
-    for text in expected:
-        assert text in out.stdout, out.stdout[-2000:]
+    for mode, expected in MODES.items():
+        for text in expected:
+            assert text in out.stdout, (mode, out.stdout[-2000:])
     assert list(tmp_path.iterdir()) == []  # smoke runs write nothing outside a temporary dir
 
 
