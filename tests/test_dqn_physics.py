@@ -114,3 +114,41 @@ def test_reported_and_validation_motion_times_are_disjoint():
     assert not set(VALIDATION_TIMES) & set(FINE_TIMES)
     assert {0.4, 0.47, 0.5, 0.6, 0.7, 0.74, 0.8} <= set(FINE_TIMES)
     assert len(FINE_TIMES) + len(VALIDATION_TIMES) == 41
+
+
+@pytest.mark.parametrize("duration", [0.4, 0.57, 0.8])
+def test_the_feed_forward_law_rounds_fbcs_correction_at_mid_step(duration):
+    """With no feedback the Markov law is (m/c) y_ref''(t_k + h/2) on the action grid (closed form)."""
+    from elastolab.designs.dqn.dynamics import ACTIONS
+
+    reference = el.rest_to_rest(0.55, duration)
+    k_ff = LOAD.mass / LOAD.stiffness
+    a = linear_feedback_corrections(reference, LOAD, 0.0, 0.0, feedforward=k_ff)
+    middle = 0.01 * (np.arange(a.size) + 0.5)
+    exact = k_ff * reference(middle, 2)
+    nearest = ACTIONS[np.abs(ACTIONS[None, :] - exact[:, None]).argmin(axis=1)]
+    np.testing.assert_allclose(a, nearest, atol=1e-12)
+    assert np.abs(a - exact).max() <= 0.5 * (ACTIONS[1] - ACTIONS[0]) + 1e-12
+
+
+def test_gains_are_chosen_on_held_out_cases_and_the_markov_law_nearly_meets_its_target():
+    """validated_gains scores only the validation cases; on the reported grid the chosen
+    Markov law beats solid by >= 95 % at 0.4 s and meets 20 % of solid (or the floor) at most
+    motion times, missing by at most 1.5x: the target is within reach of the action grid."""
+    from elastolab.designs.dqn.config import DQN_MARKOV
+    from elastolab.designs.dqn.feedback import validated_gains
+    from elastolab.designs.dqn.validation import NOISE_FLOOR
+
+    k_ff = LOAD.mass / LOAD.stiffness
+    k_e, k_rate, score = validated_gains(k_ff, 0.2, LOAD, DQN_MARKOV.smoothing)
+    assert score < 1.0
+    ratios = []
+    for t in FINE_TIMES:
+        reference = el.rest_to_rest(0.55, t)
+        u = linear_feedback_design(reference, LOAD, k_e, k_rate, feedforward=k_ff,
+                                   **DQN_MARKOV.smoothing)
+        solid = el.residual_acceleration(reference, LOAD)
+        ratios.append(el.residual_acceleration(u, LOAD) / max(0.2 * solid, NOISE_FLOOR))
+        if t == 0.4:
+            assert el.residual_acceleration(u, LOAD) < 0.05 * solid
+    assert np.mean(np.array(ratios) < 1.0) >= 0.75 and max(ratios) < 1.5

@@ -1,8 +1,12 @@
-"""A fixed linear feedback in the agent's action space: the yardstick for the learned policy.
+"""A fixed linear law in the agent's action space: the yardstick for the learned policy.
 
 The Double DQN picks one of 101 corrections from the tracking error (e, e').  A plain
 proportional-derivative law on the same grid, a = k_e e + k_rate e' rounded to the nearest
-action, shows what the action space allows without any learning.
+action, shows what the action space allows without any learning.  With ``feedforward``
+the law also reads the third entry of ``dqn_markov``'s observation, y_ref'' at the middle
+of the step: a = k_ff y_ref'' + k_e e + k_rate e', with k_ff = m/c the correction of
+FBC (eq. 11 without damping).  That is what the Markov agent could learn: a law linear
+in its observation.
 """
 
 from __future__ import annotations
@@ -11,18 +15,22 @@ import numpy as np
 
 from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
+from ...model.scenario import PAPER
 from ...model.trajectory import Trajectory, rest_to_rest
 from .dynamics import ACTIONS, CorrectionDynamics
 from .smoothing import smooth_corrections
-from .vector_env import OBSERVATION_SCALE, VectorElasticHandling, rollout
+from .vector_env import (OBSERVATION_SCALE, REFERENCE_ACCELERATION_SCALE, VectorElasticHandling,
+                         rollout)
 
 __all__ = ["linear_feedback_corrections", "linear_feedback_design", "closed_loop_eigenvalues"]
 
 
 def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTBED,
                                 gain: float = 1.5, rate_gain: float = 0.03,
-                                control_step: float = 0.01) -> np.ndarray:
-    """Corrections a_k in m of the law a = gain e + rate_gain e' on the action grid.
+                                control_step: float = 0.01,
+                                feedforward: float = 0.0) -> np.ndarray:
+    """Corrections a_k in m of the law a = feedforward y_ref'' + gain e + rate_gain e' on the
+    action grid.
 
     Parameters
     ----------
@@ -36,6 +44,9 @@ def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTB
         k_rate, correction per tracking-error rate (s), >= 0.
     control_step : float
         Time each correction is held (s).
+    feedforward : float
+        k_ff, correction per reference acceleration (s^2), >= 0: y_ref'' as the
+        ``"markov"`` observation carries it (0: the law sees (e, e') only).
 
     Returns
     -------
@@ -51,20 +62,24 @@ def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTB
     """
     check.non_negative("gain", gain)
     check.non_negative("rate_gain", rate_gain)
-    envs = VectorElasticHandling(1, load, control_step=control_step, reference=reference)
+    check.non_negative("feedforward", feedforward, "s^2")
+    envs = VectorElasticHandling(1, load, control_step=control_step, reference=reference,
+                                 observation="markov")
     spacing = ACTIONS[1] - ACTIONS[0]
 
     def policy(obs):
-        e, rate = (obs * OBSERVATION_SCALE).T
-        index = np.rint((gain * e + rate_gain * rate - ACTIONS[0]) / spacing)
-        return np.clip(index, 0, ACTIONS.size - 1).astype(int)
+        e, rate = (obs[:, :2] * OBSERVATION_SCALE).T
+        drive = obs[:, 2] * REFERENCE_ACCELERATION_SCALE  # y_ref'' in m/s^2
+        a = feedforward * drive + gain * e + rate_gain * rate
+        return np.clip(np.rint((a - ACTIONS[0]) / spacing), 0, ACTIONS.size - 1).astype(int)
 
     return rollout(policy, envs)[0]
 
 
 def linear_feedback_design(reference: Trajectory, load: ElasticLoad = TESTBED,
                            gain: float = 1.5, rate_gain: float = 0.03,
-                           control_step: float = 0.01, **smoothing) -> Trajectory:
+                           control_step: float = 0.01, feedforward: float = 0.0,
+                           **smoothing) -> Trajectory:
     """The yardstick's TCP profile: its corrections smoothed as the agents' are.
 
     ``smoothing``: keyword arguments of :func:`~elastolab.designs.dqn.smoothing.smooth_corrections`.
@@ -76,7 +91,8 @@ def linear_feedback_design(reference: Trajectory, load: ElasticLoad = TESTBED,
     >>> round(residual_acceleration(u, TESTBED), 2)    # solid: 12.94 m/s^2
     0.75
     """
-    corrections = linear_feedback_corrections(reference, load, gain, rate_gain, control_step)
+    corrections = linear_feedback_corrections(reference, load, gain, rate_gain, control_step,
+                                              feedforward)
     return smooth_corrections(reference, corrections, control_step, **smoothing)[0] \
         .renamed("linear feedback")
 
@@ -104,3 +120,46 @@ def closed_loop_eigenvalues(gain: float, rate_gain: float, load: ElasticLoad = T
     loop[:2] += np.outer(model.gamma, row)
     loop[2] = row
     return np.linalg.eigvals(loop)
+
+
+GAIN_GRID = (0.0, 0.5, 1.5, 3.0, 5.0, 8.0)
+"""Candidate k_e (m/m) of :func:`validated_gains`."""
+
+RATE_GAIN_GRID = (0.0, 0.01, 0.03, 0.06)
+"""Candidate k_rate (s) of :func:`validated_gains` (0.1 s already makes the sampled loop alternate)."""
+
+
+def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
+                    load: ElasticLoad = TESTBED, smoothing: dict | None = None,
+                    gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID) -> tuple[float, float, float]:
+    """The (k_e, k_rate) of the grid that scores best on the held-out validation cases.
+
+    Chosen as the agents' delivered networks are (:mod:`.validation`): on motion
+    times and masses that no reported figure uses, with the allowance
+    ``max(time_fraction * solid, noise floor)`` at the motion times.  Returns
+    (k_e, k_rate, score); a score below 1 meets every held-out case.
+
+    Examples
+    --------
+    >>> from elastolab import ElasticLoad
+    >>> k_e, k_rate, score = validated_gains(ElasticLoad().mass / ElasticLoad().stiffness, 0.2)
+    >>> (k_e, k_rate), score < 1.0
+    ((8.0, 0.06), True)
+    """
+    from .validation import NOISE_FLOOR, residual_map, validation_cases
+
+    settings = tuple(sorted((smoothing or {}).items()))
+    cases = validation_cases(time_fraction, load.mass)
+    maps = [residual_map(c.duration, load.with_mass(c.mass), settings) for c in cases]
+    allowance = np.array([max(c.fraction * m.solid, NOISE_FLOOR) for c, m in zip(cases, maps)])
+    scores = {}
+    for k_e in gains:
+        for k_rate in rate_gains:
+            corrections = {t: linear_feedback_corrections(rest_to_rest(PAPER.distance, t), load,
+                                                          k_e, k_rate,
+                                                          feedforward=feedforward)
+                           for t in {c.duration for c in cases}}
+            residuals = np.array([m(corrections[c.duration])[0] for c, m in zip(cases, maps)])
+            scores[k_e, k_rate] = float((residuals / allowance).max())
+    (k_e, k_rate), score = min(scores.items(), key=lambda item: item[1])
+    return float(k_e), float(k_rate), score
