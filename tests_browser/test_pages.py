@@ -284,6 +284,38 @@ def _check_3d_layout(page) -> list[str]:
     return problems
 
 
+_CLIPPED = """() => {
+  const clipped = [];
+  for (const box of document.querySelectorAll('div.math mjx-container')) {
+    const article = box.closest('article') || document.body;
+    const column = article.getBoundingClientRect();
+    const style = getComputedStyle(box);
+    const scrolls = ['auto', 'scroll'].includes(style.overflowX);
+    const fits = box.scrollWidth <= box.clientWidth + 1;
+    const rect = box.getBoundingClientRect();
+    const inside = rect.left >= column.left - 1 && rect.right <= column.right + 1;
+    if (!inside || !(fits || scrolls)) {
+      clipped.push((box.closest('div.math').id || box.textContent).slice(0, 60));
+    }
+  }
+  return clipped;
+}"""
+
+
+def _check_phone_fit(page) -> list[str]:
+    """At phone width no page is wider than the screen and no display equation is clipped: a
+    display equation may be wider than the column, but then it must scroll inside its own box."""
+    problems = []
+    width = page.evaluate("() => document.documentElement.scrollWidth")
+    if width > PHONE["width"] + 1:
+        wide = page.evaluate("""w => [...document.querySelectorAll('article *')]
+            .filter(e => e.getBoundingClientRect().right > w + 1 && getComputedStyle(e).position !== 'fixed')
+            .slice(0, 3).map(e => e.tagName + '.' + e.className + ': ' + e.textContent.slice(0, 40))""",
+                             PHONE["width"])
+        problems.append(f"page is {width} px wide at {PHONE['width']} px: {wide}")
+    return problems + [f"display equation clipped: {text!r}" for text in page.evaluate(_CLIPPED)]
+
+
 def _save_screenshot(page, path) -> bytes:
     # Back to the top with nothing focused, or the sticky header and the focused "skip to main
     # content" link are drawn in the middle of the full-page image.
@@ -311,7 +343,8 @@ def test_page(browser_context, base_url, screenshot_dir, page_path):
 
 
 def test_page_phone_dark(browser_context, base_url, screenshot_dir, page_path):
-    """Phone width (390 px), dark theme: the page works and its figures stay readable."""
+    """Phone width (390 px), dark theme: the page works, fits the screen, and its figures stay
+    readable."""
     before = len(browser_context.offline_requests)
     page, errors = _open(browser_context, base_url, page_path, viewport=PHONE, color_scheme="dark")
     try:
@@ -320,6 +353,7 @@ def test_page_phone_dark(browser_context, base_url, screenshot_dir, page_path):
         _hold_scenes(page)
         problems += _check_3d_layout(page)
         problems += _wait_for_math(page) + _check_widgets(page) + _check_images(page)
+        problems += _check_phone_fit(page)
         problems += _check_contrast(page, _save_screenshot(page, screenshot_dir / "phone-dark" / _screenshot_name(page_path)))
         problems += errors + _offline(browser_context, before)
     finally:
