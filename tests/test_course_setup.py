@@ -9,6 +9,7 @@ install and before the developer tools are added (see the README).
 from __future__ import annotations
 
 import ast
+import functools
 import json
 import re
 import sys
@@ -55,8 +56,13 @@ def _extra_closure(extra: str) -> set[str]:
     return seen
 
 
+@functools.lru_cache(maxsize=None)
+def _packages_distributions() -> dict:
+    return metadata.packages_distributions()  # scans every installed distribution: once
+
+
 def _distributions_of(module: str) -> set[str]:
-    return {d.lower().replace("_", "-") for d in metadata.packages_distributions().get(module, [])}
+    return {d.lower().replace("_", "-") for d in _packages_distributions().get(module, [])}
 
 
 def test_course_extra_brings_every_module_the_chapters_import():
