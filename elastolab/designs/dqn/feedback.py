@@ -141,10 +141,11 @@ def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
 
     Examples
     --------
-    >>> from elastolab import ElasticLoad
-    >>> k_e, k_rate, score = validated_gains(ElasticLoad().mass / ElasticLoad().stiffness, 0.2)
+    >>> load = TESTBED
+    >>> k_e, k_rate, score = validated_gains(load.mass / load.stiffness, 0.2, load,
+    ...                                      gains=(3.0, 5.0), rate_gains=(0.06,))
     >>> (k_e, k_rate), score < 1.0
-    ((8.0, 0.06), True)
+    ((5.0, 0.06), True)
     """
     from .validation import NOISE_FLOOR, residual_map, validation_cases
 
