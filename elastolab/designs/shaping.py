@@ -261,7 +261,10 @@ def _binomials(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """C(m, j), max(m - j, 0) and j for m, j < n (C is 0 above the diagonal)."""
     m = np.arange(n)
     binomial = np.array([[math.comb(i, k) for k in m] for i in m], dtype=float)
-    return binomial, np.maximum(np.subtract.outer(m, m), 0), m
+    arrays = binomial, np.maximum(np.subtract.outer(m, m), 0), m
+    for array in arrays:
+        array.setflags(write=False)
+    return arrays
 
 
 def shape(reference: Trajectory, shaper: Shaper, name: str = "") -> Trajectory:

@@ -202,10 +202,10 @@ class _Fit:
         dt = (0.5 * weights[None, :] * np.diff(b)[:, None]).ravel()  # int f dt = sum f(t) dt
         jerk = jerk_weight * (2.0 / self.duration) ** 6 * self.duration  # int (P''')^2 dt per x unit
         normal = self.duration * np.eye(len(self.basis)) + jerk * jerk_gram[1:, 1:]
-        inverse = np.linalg.inv(normal)  # 14 x 14, condition near 1
+        inverse = np.linalg.inv(normal)  # 14 x 14: condition 1 unpenalised, <= ~1e6 with a jerk penalty
         self.solve = inverse @ (legendre.legvander(xi, self.degree) * dt[:, None] @ self.basis.T).T
         rest_projection = self.duration * (self.basis * _legendre_norms(self.degree)) @ self.rest
-        self.offset = -inverse @ (rest_projection + jerk * jerk_gram[1:, 0])
+        self.offset = -inverse @ (rest_projection + jerk * (goal - start) * jerk_gram[1:, 0])
 
     def coefficients(self, samples: np.ndarray) -> np.ndarray:
         """r (N, basis) of the fits of sampled profiles ``samples`` (len(t), N)."""
@@ -221,7 +221,10 @@ class _Fit:
 def _gauss(nodes: int) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes and weights on [-1, 1] (cached: the fit of every motion time uses
     the same few)."""
-    return legendre.leggauss(nodes)
+    arrays = legendre.leggauss(nodes)
+    for array in arrays:
+        array.setflags(write=False)
+    return arrays
 
 
 def _legendre_norms(degree: int) -> np.ndarray:

@@ -138,7 +138,8 @@ class VectorElasticHandling:
 
     @property
     def correction(self) -> np.ndarray:
-        """a (num_envs,) in m: the correction applied in the last step (0 after reset)."""
+        """a (num_envs,) in m: the correction held now (0 after reset, and 0 once the episode
+        has ended: at T the TCP steps to the goal)."""
         return self.state[:, 2].copy()
 
     def step(self, actions) -> tuple[np.ndarray, np.ndarray, bool]:
