@@ -255,6 +255,7 @@ class _Panel:
         self.message = widgets.HTML("")
         self.readout = widgets.HTML("")
         self.figure = go.FigureWidget(explorer_figure.figure(explorer.methods))
+        self._styled = None  # the method whose name and colour the drawn traces carry
         self.box = widgets.VBox(rows + [self.menu, self.message, self.readout, self.figure])
         self.show()
 
@@ -288,9 +289,12 @@ class _Panel:
             solid = traces.get("solid_acceleration")
             data[index["solid"]].update(x=traces["t"] if solid is not None else [],
                                         y=solid if solid is not None else [], visible=solid is not None)
-            data[index["acceleration"]].update(x=traces["t"], y=traces["acceleration"], name=style.label(drawn),
-                                               line_color=style.color(drawn))
-            data[index["correction"]].update(x=traces["t"], y=traces["correction"], line_color=style.color(drawn))
+            data[index["acceleration"]].update(x=traces["t"], y=traces["acceleration"])
+            data[index["correction"]].update(x=traces["t"], y=traces["correction"])
+            if drawn != self._styled:  # restyling costs as much as new data: only when it changes
+                data[index["acceleration"]].update(name=style.label(drawn), line_color=style.color(drawn))
+                data[index["correction"]].update(line_color=style.color(drawn))
+                self._styled = drawn
             data[index["residuals"]].update(y=[v or 0.0 for v in values],
                                             text=explorer_figure.bar_labels(values))
             for shape in self.figure.layout.shapes:

@@ -18,6 +18,7 @@ action is applied (the left limit).
 from __future__ import annotations
 
 import math
+from collections import OrderedDict
 
 import numpy as np
 from scipy.linalg import expm
@@ -27,7 +28,7 @@ from ...model.load import ElasticLoad
 from ...model.simulator import ExactSolution
 from ...model.trajectory import Trajectory
 
-__all__ = ["ACTIONS", "CorrectionDynamics"]
+__all__ = ["ACTIONS", "CorrectionDynamics", "shared_dynamics"]
 
 ACTIONS = np.linspace(-0.03, 0.03, 101)
 """The 101 equally spaced position corrections a in m (paper sec. 3.2)."""
@@ -100,6 +101,9 @@ class CorrectionDynamics:
         self.base_error = np.stack(
             [reference(self.times) - response.position,
              reference(self.times, 1) - response.velocity], axis=-1)
+        for array in (self.times, self.phi, self.gamma, self.output, self.state_transition,
+                      self.state_output, self.settling_output, self.base_error):
+            array.setflags(write=False)  # shared between environments (shared_dynamics)
 
     def advance(self, state: np.ndarray) -> np.ndarray:
         """dx (N, 2) after one control step from states z = (dx, a) (N, 3), a held."""
@@ -123,3 +127,34 @@ def _multiple(name: str, value: float, step: float) -> int:
             f"{name} must be a multiple of control_step = {step:g} s; got {value:g} s"
         )
     return int(round(count))
+
+
+_SHARED: OrderedDict = OrderedDict()
+_SHARED_SIZE = 8
+
+
+def shared_dynamics(reference: Trajectory, load: ElasticLoad, control_step: float,
+                    settling_time: float) -> CorrectionDynamics:
+    """``CorrectionDynamics(...)``, built once for the last few (reference, load, step, window).
+
+    Both agents designing the same move (an explorer's motion-time change) then share
+    one exact response of the reference.  The model is never changed after it is built.
+
+    Examples
+    --------
+    >>> from elastolab import rest_to_rest
+    >>> a = shared_dynamics(rest_to_rest(0.55, 0.4), ElasticLoad(), 0.01, 0.2)
+    >>> a is shared_dynamics(rest_to_rest(0.55, 0.4), ElasticLoad(), 0.01, 0.2)
+    True
+    """
+    if not isinstance(reference, Trajectory) or not isinstance(load, ElasticLoad):
+        return CorrectionDynamics(reference, load, control_step, settling_time)  # its refusal
+    key = (reference.breakpoints.tobytes(), reference.coefficients.shape,
+           reference.coefficients.tobytes(), load, control_step, settling_time)
+    if key in _SHARED:
+        _SHARED.move_to_end(key)
+        return _SHARED[key]
+    model = _SHARED[key] = CorrectionDynamics(reference, load, control_step, settling_time)
+    if len(_SHARED) > _SHARED_SIZE:
+        _SHARED.popitem(last=False)
+    return model

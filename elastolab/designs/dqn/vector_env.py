@@ -13,7 +13,7 @@ import numpy as np
 from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
 from ...model.trajectory import Trajectory, rest_to_rest
-from .dynamics import ACTIONS, CorrectionDynamics
+from .dynamics import ACTIONS, shared_dynamics
 from ...model.scenario import PAPER
 
 __all__ = ["VectorElasticHandling", "OBSERVATIONS", "OBSERVATION_SCALE",
@@ -104,7 +104,7 @@ class VectorElasticHandling:
                                check.positive("units[1]", units[1], "m/s")])
         if reference is None:
             reference = rest_to_rest(distance=distance, duration=duration)
-        self.model = CorrectionDynamics(reference, load, control_step, settling_time)
+        self.model = shared_dynamics(reference, load, control_step, settling_time)
         self.steps = self.model.steps
         middle = self.model.times[:self.steps] + 0.5 * control_step
         self.drive = np.append(reference(middle, 2), 0.0) / REFERENCE_ACCELERATION_SCALE
