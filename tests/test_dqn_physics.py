@@ -131,24 +131,28 @@ def test_the_feed_forward_law_rounds_fbcs_correction_at_mid_step(duration):
     assert np.abs(a - exact).max() <= 0.5 * (ACTIONS[1] - ACTIONS[0]) + 1e-12
 
 
-def test_gains_are_chosen_on_held_out_cases_and_the_markov_law_nearly_meets_its_target():
-    """validated_gains scores only the validation cases; on the reported grid the chosen
-    Markov law beats solid by >= 95 % at 0.4 s and meets 20 % of solid (or the floor) at most
-    motion times, missing by at most 1.5x: the target is within reach of the action grid."""
-    from elastolab.designs.dqn.config import DQN_MARKOV
+@pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
+def test_laws_linear_in_the_observation_chosen_on_held_out_cases_nearly_meet_the_targets(method):
+    """validated_gains scores only the validation cases; on the reported grid the chosen law
+    (a tracking feedback, plus FBC's feed-forward for the Markov observation) reduces the
+    training case at least as the target asks and meets its allowance at most motion times,
+    missing by at most 1.5x: the targets are within reach of the action grid."""
+    from elastolab.designs.dqn.config import CONFIGS
     from elastolab.designs.dqn.feedback import validated_gains
     from elastolab.designs.dqn.validation import NOISE_FLOOR
+    from elastolab.evaluation.generalisation import TARGETS
 
-    k_ff = LOAD.mass / LOAD.stiffness
-    k_e, k_rate, score = validated_gains(k_ff, 0.2, LOAD, DQN_MARKOV.smoothing)
+    config, target = CONFIGS[method], TARGETS[method]
+    k_ff = LOAD.mass / LOAD.stiffness if method == "dqn_markov" else 0.0
+    k_e, k_rate, score = validated_gains(k_ff, config.time_fraction, LOAD, config.smoothing)
     assert score < 1.0
     ratios = []
     for t in FINE_TIMES:
         reference = el.rest_to_rest(0.55, t)
         u = linear_feedback_design(reference, LOAD, k_e, k_rate, feedforward=k_ff,
-                                   **DQN_MARKOV.smoothing)
+                                   **config.smoothing)
         solid = el.residual_acceleration(reference, LOAD)
-        ratios.append(el.residual_acceleration(u, LOAD) / max(0.2 * solid, NOISE_FLOOR))
+        ratios.append(el.residual_acceleration(u, LOAD) / max(config.time_fraction * solid, NOISE_FLOOR))
         if t == 0.4:
-            assert el.residual_acceleration(u, LOAD) < 0.05 * solid
+            assert el.residual_acceleration(u, LOAD) < (1 - target.training_reduction) * solid
     assert np.mean(np.array(ratios) < 1.0) >= 0.75 and max(ratios) < 1.5
