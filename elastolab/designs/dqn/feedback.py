@@ -19,6 +19,7 @@ from ...model.scenario import PAPER
 from ...model.trajectory import Trajectory, rest_to_rest
 from .dynamics import ACTIONS, CorrectionDynamics
 from .smoothing import smooth_corrections
+from .validation import Validator, validation_cases
 from .vector_env import (OBSERVATION_SCALE, REFERENCE_ACCELERATION_SCALE, VectorElasticHandling,
                          rollout)
 
@@ -147,20 +148,16 @@ def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
     >>> (k_e, k_rate), score < 1.0
     ((5.0, 0.06), True)
     """
-    from .validation import NOISE_FLOOR, residual_map, validation_cases
-
-    settings = tuple(sorted((smoothing or {}).items()))
-    cases = validation_cases(time_fraction, load.mass)
-    maps = [residual_map(c.duration, load.with_mass(c.mass), settings) for c in cases]
-    allowance = np.array([max(c.fraction * m.solid, NOISE_FLOOR) for c, m in zip(cases, maps)])
+    validator = Validator(validation_cases(time_fraction, load.mass), 1, load,
+                          {"observation": "markov"}, smoothing or {})
     scores = {}
     for k_e in gains:
         for k_rate in rate_gains:
             corrections = {t: linear_feedback_corrections(rest_to_rest(PAPER.distance, t), load,
-                                                          k_e, k_rate,
-                                                          feedforward=feedforward)
-                           for t in {c.duration for c in cases}}
-            residuals = np.array([m(corrections[c.duration])[0] for c, m in zip(cases, maps)])
-            scores[k_e, k_rate] = float((residuals / allowance).max())
+                                                          k_e, k_rate, feedforward=feedforward)
+                           for t in validator.envs}
+            residuals = np.array([m(corrections[c.duration])
+                                  for c, m in zip(validator.cases, validator.maps)])
+            scores[k_e, k_rate] = float(validator.score(residuals)[0])
     (k_e, k_rate), score = min(scores.items(), key=lambda item: item[1])
     return float(k_e), float(k_rate), score
