@@ -282,15 +282,16 @@ class CorrectionFit(_Fit):
                          reference.degree, degree, pinned, jerk_weight, reference.start,
                          reference.goal)
         self.steps = steps
+        # r = solve @ (y_ref + a_k at the samples) + offset is affine in the K step values:
         step_of_sample = np.searchsorted(self.breakpoints, self.t, side="right") - 1
-        self.offset = self.offset + self.solve @ reference(self.t)  # the fit of a = 0
-        self.solve = np.stack([np.bincount(step_of_sample, row, steps) for row in self.solve])
+        self.step_offset = self.offset + self.solve @ reference(self.t)  # the fit of a = 0
+        self.step_solve = np.stack([np.bincount(step_of_sample, row, steps) for row in self.solve])
 
     def correction_coefficients(self, corrections) -> np.ndarray:
         """r (N, basis) of the smoothed profiles of corrections (N, K) or (K,), in m."""
         corrections = np.atleast_2d(np.asarray(corrections, dtype=float))
         _step_breakpoints_match(corrections, self.steps)
-        return self.coefficients(corrections.T)  # r is affine in the step values a_k
+        return corrections @ self.step_solve.T + self.step_offset
 
     def basis_trajectories(self) -> list[Trajectory]:
         """[rest, basis_0, basis_1, ...] as trajectories: every fit is rest + sum_j r_j basis_j."""
