@@ -8,6 +8,8 @@ from elastolab.course import EXERCISES
 from elastolab.course.chapter4 import MISMATCHED_PLANT, break_even_mass, mismatch_ratio
 from elastolab.evaluation.analysis import fbc_break_even_mass, mismatch_factor
 
+from break_even import assert_breaks_even
+
 
 def test_exercise_4_3_is_the_law_up_to_the_light_damping():
     law = mismatch_factor(MISMATCHED_PLANT)
@@ -38,11 +40,4 @@ def test_break_even_of_fbc_is_the_packages_and_half_the_design_mass():
 def test_the_double_dqn_breaks_even_where_the_residuals_cross_and_wins_above():
     mass = 1e-3 * EXERCISES["4.4"].expected()
     assert 0.15 < mass < 0.281
-    reference = el.rest_to_rest(0.55, 0.4)
-    dqn, solid = (el.design(m, reference, el.TESTBED) for m in ("dqn", "solid"))
-    at = el.TESTBED.with_mass(mass)
-    assert el.residual_acceleration(dqn, at) == pytest.approx(el.residual_acceleration(solid, at), rel=1e-5)
-    heavier = [el.TESTBED.with_mass(m) for m in np.linspace(mass + 1e-3, el.TESTBED.mass, 60)]
-    n = len(heavier)
-    assert np.all(np.asarray(el.residual_acceleration([dqn] * n, heavier))
-                  < np.asarray(el.residual_acceleration([solid] * n, heavier)))
+    assert_breaks_even("dqn", mass, rel=1e-5, samples=60)

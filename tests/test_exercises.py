@@ -11,6 +11,8 @@ from elastolab.course import EXERCISES, check
 from elastolab.course.exercises import Exercise
 from elastolab.evaluation.analysis import fbc_break_even_mass
 
+from break_even import assert_breaks_even
+
 
 @pytest.mark.parametrize("key", sorted(EXERCISES))
 def test_the_computed_answer_is_right_and_a_far_one_is_wrong(key):
@@ -52,13 +54,7 @@ def test_fbc_reduction_is_the_published_99_percent_order():
 
 def test_break_even_mass_is_where_the_residuals_cross():
     mass = fbc_break_even_mass()
-    ref = el.rest_to_rest(0.55, 0.4)
-    fbc, solid = (el.design(name, ref, el.TESTBED) for name in ("fbc", "solid"))
-    at = el.TESTBED.with_mass(mass)
-    assert el.residual_acceleration(fbc, at) == pytest.approx(el.residual_acceleration(solid, at), rel=1e-6)
-    heavier = [el.TESTBED.with_mass(m) for m in np.linspace(mass + 1e-3, el.TESTBED.mass, 97)]
-    n = len(heavier)
-    assert np.all(el.residual_acceleration([fbc] * n, heavier) < el.residual_acceleration([solid] * n, heavier))
+    assert_breaks_even("fbc", mass, rel=1e-6, samples=97)
 
 
 @pytest.mark.parametrize(
