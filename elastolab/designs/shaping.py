@@ -249,13 +249,6 @@ def residual_vibration(shaper: Shaper, natural_frequency, damping_ratio) -> np.n
     return np.abs(terms.sum(axis=-1))
 
 
-def _compose(coefficients: np.ndarray, alpha: float, beta: float) -> np.ndarray:
-    """Coefficients of p(alpha + beta s) for ascending ``coefficients`` of p (exact algebra):
-    out_j = sum_m c_m C(m, j) alpha^(m - j) beta^j."""
-    binomial, gap, j = _binomials(coefficients.size)
-    return coefficients @ (binomial * alpha**gap * beta**j)
-
-
 @functools.lru_cache(maxsize=None)
 def _binomials(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """C(m, j), max(m - j, 0) and j for m, j < n (C is 0 above the diagonal)."""
@@ -296,17 +289,21 @@ def shape(reference: Trajectory, shaper: Shaper, name: str = "") -> Trajectory:
     b = edges[keep]
     b[-1] = edges[-1]  # the arrival stays exact
     ref_b, ref_h = reference.breakpoints, reference.piece_lengths
-    coefficients = np.zeros((b.size - 1, reference.degree + 1))
-    for k, (left, h) in enumerate(zip(b[:-1], np.diff(b))):
-        for a, t in zip(shaper.amplitudes, shaper.times):
-            p = int(np.searchsorted(ref_b, left + 0.5 * h - t, side="right")) - 1  # copy's piece
-            if p < 0:
-                coefficients[k, 0] += a * reference.start
-            elif p >= ref_h.size:
-                coefficients[k, 0] += a * reference.goal
-            else:
-                alpha, beta = (left - t - ref_b[p]) / ref_h[p], h / ref_h[p]
-                coefficients[k] += a * _compose(reference.coefficients[p], alpha, beta)
+    left, h = b[:-1, None], np.diff(b)[:, None]       # (pieces, 1)
+    times, amplitudes = np.asarray(shaper.times), np.asarray(shaper.amplitudes)
+    # p[k, i]: the piece of copy i under output piece k (-1 before it starts, K after it ends)
+    p = np.searchsorted(ref_b, left + 0.5 * h - times, side="right") - 1
+    inside = (p >= 0) & (p < ref_h.size)
+    q = np.clip(p, 0, ref_h.size - 1)
+    alpha, beta = (left - times - ref_b[q]) / ref_h[q], h / ref_h[q]
+    binomial, gap, j = _binomials(reference.degree + 1)
+    # every copy's polynomial in piece k's normalised time: sum_m c_m C(m, j) alpha^(m-j) beta^j
+    change = binomial * alpha[..., None, None] ** gap * beta[..., None, None] ** j
+    copies = (reference.coefficients[q][..., None, :] @ change)[..., 0, :] * amplitudes[:, None]
+    copies[~inside] = 0.0
+    copies[..., 0] += np.select([p < 0, p >= ref_h.size], [reference.start, reference.goal]) \
+        * np.where(inside, 0.0, amplitudes)
+    coefficients = copies.sum(axis=1)  # (pieces, degree + 1)
     return Trajectory(b, coefficients, name=name or shaper.name)
 
 

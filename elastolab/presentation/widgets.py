@@ -256,6 +256,7 @@ class _Panel:
         self.readout = widgets.HTML("")
         self.figure = go.FigureWidget(explorer_figure.figure(explorer.methods))
         self._styled = None  # the method whose name and colour the drawn traces carry
+        self._arrivals = [shape.to_plotly_json() for shape in self.figure.layout.shapes]
         self.box = widgets.VBox(rows + [self.menu, self.message, self.readout, self.figure])
         self.show()
 
@@ -277,28 +278,35 @@ class _Panel:
             self._syncing = False
 
     def show(self):
-        """Copy the explorer's values into the controls and its numbers into the figure (one batched update)."""
+        """Copy the explorer's values into the controls and its numbers into the figure (one update)."""
+        from plotly.basedatatypes import Undefined  # "leave this trace's property as it is"
+
         self._sync()
         ex, traces, index = self.explorer, self.explorer.traces, explorer_figure.TRACES
         self.message.value = "<br>".join(html.escape(line) for line in ex.message.splitlines())
         self.readout.value = html.escape(ex.summary())
         drawn = traces["method"]
         values = [ex.residuals.get(m) for m in ex.methods]
-        data = self.figure.data
-        with self.figure.batch_update():
-            solid = traces.get("solid_acceleration")
-            data[index["solid"]].update(x=traces["t"] if solid is not None else [],
-                                        y=solid if solid is not None else [], visible=solid is not None)
-            data[index["acceleration"]].update(x=traces["t"], y=traces["acceleration"])
-            data[index["correction"]].update(x=traces["t"], y=traces["correction"])
-            if drawn != self._styled:  # restyling costs as much as new data: only when it changes
-                data[index["acceleration"]].update(name=style.label(drawn), line_color=style.color(drawn))
-                data[index["correction"]].update(line_color=style.color(drawn))
-                self._styled = drawn
-            data[index["residuals"]].update(y=[v or 0.0 for v in values],
-                                            text=explorer_figure.bar_labels(values))
-            for shape in self.figure.layout.shapes:
-                shape.update(x0=ex.case.duration, x1=ex.case.duration)
+        # One update message with the new data (no validation: the arrays are ours).
+        solid = traces.get("solid_acceleration")
+        changes = {  # trace -> new properties
+            "solid": {"x": traces["t"] if solid is not None else [],
+                      "y": solid if solid is not None else [], "visible": solid is not None},
+            "acceleration": {"x": traces["t"], "y": traces["acceleration"]},
+            "correction": {"x": traces["t"], "y": traces["correction"]},
+            "residuals": {"y": [v or 0.0 for v in values], "text": explorer_figure.bar_labels(values)},
+        }
+        if drawn != self._styled:  # restyling costs as much as new data: only when it changes
+            changes["acceleration"].update({"name": style.label(drawn), "line.color": style.color(drawn)})
+            changes["correction"]["line.color"] = style.color(drawn)
+            self._styled = drawn
+        traces_changed = [index[name] for name in changes]
+        keys = dict.fromkeys(k for properties in changes.values() for k in properties)
+        restyle = {k: [properties.get(k, Undefined) for properties in changes.values()] for k in keys}
+        # The arrival lines as whole shapes: one key (a path per end costs 3 ms to parse).
+        relayout = {"shapes": [dict(shape, x0=ex.case.duration, x1=ex.case.duration)
+                               for shape in self._arrivals]}
+        self.figure.plotly_update(restyle, relayout, traces_changed)
 
 
 def explorer(

@@ -93,6 +93,11 @@ class CorrectionDynamics:
         # The same two maps on the stacked state z = (dx, a), N rows of 3 (one matmul a step):
         self.state_transition = np.vstack([self.phi.T, self.gamma])  # dx_{k+1} = z_k @ this
         self.state_output = np.vstack([self.output.T, [0.0, a1]])     # (dy, dy') = z @ this
+        # One step of both at once: z_k @ step_map = (dx_{k+1}, output of (dx_{k+1}, a_k)).
+        held = np.zeros((3, 3))
+        held[2, 2] = 1.0  # a_k is still held at t_{k+1}
+        self.step_map = np.hstack([self.state_transition,
+                                   np.hstack([self.state_transition, held[:, 2:]]) @ self.state_output])
         # Output of the free deviation j = 1..S steps after T (the TCP holds the goal).
         powers = [np.linalg.matrix_power(self.phi, j) for j in range(1, self.settling_steps + 1)]
         self.settling_output = np.array([self.output @ p for p in powers]).reshape(-1, 2, 2)
@@ -102,7 +107,7 @@ class CorrectionDynamics:
             [reference(self.times) - response.position,
              reference(self.times, 1) - response.velocity], axis=-1)
         for array in (self.times, self.phi, self.gamma, self.output, self.state_transition,
-                      self.state_output, self.settling_output, self.base_error):
+                      self.state_output, self.step_map, self.settling_output, self.base_error):
             array.setflags(write=False)  # shared between environments (shared_dynamics)
 
     def advance(self, state: np.ndarray) -> np.ndarray:
@@ -112,6 +117,12 @@ class CorrectionDynamics:
     def error(self, k: int, state: np.ndarray) -> np.ndarray:
         """(e, e') in (m, m/s) at t_k for states z = (dx, a) (N, 3), a applied."""
         return self.base_error[k] - state @ self.state_output
+
+    def step(self, k: int, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """dx_{k+1} (N, 2) and (e, e') at t_{k+1} (N, 2) from states z_k = (dx_k, a_k) (N, 3):
+        :meth:`advance` and then :meth:`error` with a_k still held, in one product."""
+        ahead = state @ self.step_map
+        return ahead[:, :2], self.base_error[k + 1] - ahead[:, 2:]
 
     def settling_error(self, deviation: np.ndarray) -> np.ndarray:
         """(e, e') at T + j h, j = 1..S, with the TCP at the goal: shape (N, S, 2)."""

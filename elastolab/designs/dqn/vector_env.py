@@ -149,11 +149,10 @@ class VectorElasticHandling:
         a = ACTIONS[np.asarray(actions)]
         model, state = self.model, self.state
         state[:, 2] = a
-        state[:, :2] = model.advance(state)
+        state[:, :2], error = model.step(self.k, state)
         self.k += 1
         done = self.k == self.steps
-        error = model.error(self.k, state)
-        reward = -np.abs(error).sum(axis=1) - ACTION_PENALTY * np.abs(a)
+        reward = -(np.abs(error).sum(axis=1) + ACTION_PENALTY * np.abs(a))
         if done:
             reward -= np.abs(model.settling_error(state[:, :2])).sum(axis=(1, 2))
             state[:, 2] = 0.0  # the TCP at the goal
@@ -161,9 +160,11 @@ class VectorElasticHandling:
         return self._observe(error), reward, done
 
     def _observe(self, error: np.ndarray) -> np.ndarray:
-        obs = error / self.units
-        if self.observation == "markov":
-            obs = np.concatenate([obs, np.full((self.num_envs, 1), self.drive[self.k])], axis=1)
+        if self.observation == "error":
+            return error / self.units
+        obs = np.empty((self.num_envs, 3))
+        np.divide(error, self.units, out=obs[:, :2])
+        obs[:, 2] = self.drive[self.k]
         return obs
 
 
