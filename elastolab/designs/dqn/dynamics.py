@@ -110,17 +110,13 @@ class CorrectionDynamics:
                       self.state_output, self.step_map, self.settling_output, self.base_error):
             array.setflags(write=False)  # shared between environments (shared_dynamics)
 
-    def advance(self, state: np.ndarray) -> np.ndarray:
-        """dx (N, 2) after one control step from states z = (dx, a) (N, 3), a held."""
-        return state @ self.state_transition
-
     def error(self, k: int, state: np.ndarray) -> np.ndarray:
         """(e, e') in (m, m/s) at t_k for states z = (dx, a) (N, 3), a applied."""
         return self.base_error[k] - state @ self.state_output
 
     def step(self, k: int, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """dx_{k+1} (N, 2) and (e, e') at t_{k+1} (N, 2) from states z_k = (dx_k, a_k) (N, 3):
-        :meth:`advance` and then :meth:`error` with a_k still held, in one product."""
+        one control step with a_k held, then :meth:`error` (a_k still held), in one product."""
         ahead = state @ self.step_map
         return ahead[:, :2], self.base_error[k + 1] - ahead[:, 2:]
 
