@@ -44,6 +44,8 @@ CHROMIUM_FLAGS = [
     "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLUDE 127.0.0.1",
 ]
 
+SCENES = "iframe[title^='3D scene']"
+
 DESKTOP = {"width": 1280, "height": 900}
 PHONE = {"width": 390, "height": 844}
 
@@ -139,3 +141,37 @@ def screenshot_dir():
     """``_build/screenshots`` (emptied at the start of a run): one PNG per page and view."""
     (SCREENSHOTS / "phone-dark").mkdir(parents=True, exist_ok=True)
     return SCREENSHOTS
+
+
+def goto(page, base_url, page_path, timeout=60_000) -> None:
+    """Load ``page_path``; for a redirect page (index.html -> book/intro.html) the page it leads to."""
+    import re
+    from urllib.parse import urljoin
+
+    page.goto(f"{base_url}/{page_path}", wait_until="load", timeout=timeout)
+    redirect = re.search(r'http-equiv="Refresh" content="0; url=([^"]+)"', (SITE / page_path).read_text())
+    if redirect:  # the checks are for the page it leads to
+        page.wait_for_url(urljoin(f"{base_url}/{page_path}", redirect.group(1)), wait_until="load",
+                          timeout=timeout)
+
+
+def hold_scenes(page, keep=None) -> None:
+    """Stop every 3D scene but ``keep`` (index) from using the CPU for the rest of the test.
+
+    Each scene runs in a process of its own (a sandboxed iframe), but software WebGL can take a
+    core, and the machine has two.  Scenes not loaded yet never load (their lazy ``data-srcdoc``
+    is dropped: the screenshot shows the placeholder); loaded ones are swapped for an empty copy
+    of their iframe (not navigated away: Playwright's driver trips over a cross-process frame
+    navigating back).  Either way the iframe, its title and its caption stay in the page.
+    """
+    page.evaluate(
+        """([selector, keep]) => document.querySelectorAll(selector).forEach((f, i) => {
+              if (i === keep) return;
+              delete f.dataset.srcdoc;
+              if (f.hasAttribute("srcdoc")) {
+                  const held = f.cloneNode(false);
+                  held.removeAttribute("srcdoc");
+                  f.replaceWith(held);
+              }
+          })""",
+        [SCENES, -1 if keep is None else keep])

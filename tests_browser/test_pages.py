@@ -13,6 +13,10 @@ For each page (desktop width, light theme, then phone width, dark theme):
   plays (the animation time advances), and is drawn as its animation says: the robot moves during
   the move, and the camera's close-up of the load has the zoom the scene states;
 - at phone width the 3D scenes stack within the screen;
+- at desktop width axe-core finds no critical or serious violation (every violation found is
+  written to ``_build/axe/``; see ``axe.py``);
+- a chapter page weighs at most 1.5 MB: its HTML, its own data and images (scripts and styles
+  served once from the site root not counted);
 - a full-page screenshot is saved under ``_build/screenshots/``.
 """
 
@@ -20,14 +24,13 @@ from __future__ import annotations
 
 import base64
 import io
-import re
-from urllib.parse import urljoin
 
 import numpy as np
 from PIL import Image
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
-from conftest import PHONE, SITE
+from axe import check_axe
+from conftest import PHONE, SCENES, goto, hold_scenes
 
 # Every wait is on an explicit signal (the load event, MathJax's promise, rendered widgets, a scene's
 # data-frames counter); this only bounds how long a wait may take before it counts as a failure
@@ -39,15 +42,29 @@ ADVANCE_TIMEOUT_MS = 15_000  # a playing scene shows a later animation time with
 # first had measured 2.5-2.8:1 on the dark-mode image card, and fails.
 MIN_CONTRAST = 3.0
 
+PAGE_BUDGET = 1_500_000  # bytes per chapter page: its HTML, its own data and images
+SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "a11y/", "searchindex.js")
+"""Scripts and styles served once from the site root: not counted in a page's weight."""
+
 
 def _screenshot_name(page_path: str) -> str:
     return page_path.replace("/", "__").removesuffix(".html") + ".png"
 
 
-def _open(context, base_url, page_path, viewport=None, color_scheme="light"):
-    """Open a page, collecting JavaScript errors, and wait until it is idle."""
+def _open(context, base_url, page_path, viewport=None, color_scheme="light", sizes=None):
+    """Open a page, collecting JavaScript errors (and into ``sizes`` the bytes of every
+    response not under :data:`SHARED`), and wait until it is idle."""
     page = context.new_page()
     errors = []
+    if sizes is not None:
+        def record(response):
+            local = response.url.removeprefix(base_url + "/").split("?")[0]
+            if response.ok and not local.startswith(SHARED):
+                try:
+                    sizes[local] = len(response.body())
+                except Exception:  # a response without a body (a redirect)
+                    pass
+        page.on("response", record)
     # A resource that answers with an HTTP error is logged as a console error ("Failed to load
     # resource: ... 404") with its address as the location: no listener on every response needed.
     page.on("console", lambda m: errors.append(f"console: {m.text} ({m.location.get('url', '')})")
@@ -56,11 +73,7 @@ def _open(context, base_url, page_path, viewport=None, color_scheme="light"):
     if viewport:
         page.set_viewport_size(viewport)
     page.emulate_media(color_scheme=color_scheme)
-    page.goto(f"{base_url}/{page_path}", wait_until="load", timeout=LOAD_TIMEOUT_MS)
-    redirect = re.search(r'http-equiv="Refresh" content="0; url=([^"]+)"', (SITE / page_path).read_text())
-    if redirect:  # e.g. index.html -> book/intro.html: the checks are for the page it leads to
-        target = urljoin(f"{base_url}/{page_path}", redirect.group(1))
-        page.wait_for_url(target, wait_until="load", timeout=LOAD_TIMEOUT_MS)
+    goto(page, base_url, page_path, LOAD_TIMEOUT_MS)
     return page, errors
 
 
@@ -169,9 +182,6 @@ def _check_contrast(page, screenshot: bytes) -> list[str]:
     return problems
 
 
-SCENES = "iframe[title^='3D scene']"
-
-
 def _canvas_pixels(element) -> np.ndarray:
     png = element.screenshot(timeout=LOAD_TIMEOUT_MS)
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
@@ -209,7 +219,7 @@ def _check_3d_views(page) -> list[str]:
         "f => f.getBoundingClientRect().top > 2 * window.innerHeight")]
     if below and scenes.nth(below[-1]).evaluate("f => !f.dataset.srcdoc"):
         problems.append(f"3D scene {below[-1]}: loaded although far below the viewport (not lazy)")
-    _hold_scenes(page, keep=0)
+    hold_scenes(page, keep=0)
     element = scenes.first
     element.scroll_into_view_if_needed(timeout=LOAD_TIMEOUT_MS)
     try:
@@ -252,24 +262,6 @@ def _check_3d_views(page) -> list[str]:
         if _changed(shots["later"], shots["close-up"]) < 0.2:
             problems.append("3D scene 0: the close-up does not change the view")
     return problems
-
-
-def _hold_scenes(page, keep=None) -> None:
-    """Stop every 3D scene but ``keep`` (index) from using the CPU for the rest of the test.
-
-    Each scene runs in a process of its own (a sandboxed iframe), but software WebGL can take a
-    core, and the machine has two.  Scenes not loaded yet never load (their lazy ``data-srcdoc``
-    is dropped: the screenshot shows the placeholder); loaded ones are taken out of the page
-    (not navigated away: Playwright's driver trips over a cross-process frame navigating back).
-    """
-    page.evaluate(
-        """([selector, keep]) => document.querySelectorAll(selector).forEach((f, i) => {
-              if (i === keep) return;
-              delete f.dataset.srcdoc;
-              if (f.hasAttribute("srcdoc")) f.replaceWith(Object.assign(document.createElement("div"),
-                  { className: "held-scene", style: "width: 100%; height: 100%" }));
-          })""",
-        [SCENES, -1 if keep is None else keep])
 
 
 def _check_3d_layout(page) -> list[str]:
@@ -328,14 +320,26 @@ def _offline(context, before: int) -> list[str]:
     return [f"request left the machine: {url}" for url in context.offline_requests[before:]]
 
 
+def _check_weight(page_path, sizes) -> list[str]:
+    """A chapter page, with every image it shows loaded, weighs at most :data:`PAGE_BUDGET`."""
+    total, largest = sum(sizes.values()), sorted(sizes.items(), key=lambda kv: -kv[1])[:4]
+    print(f"\n{page_path}: {total / 1e6:.3f} MB (" + ", ".join(f"{k} {v / 1e3:.0f} kB" for k, v in largest) + ")")
+    if page_path.startswith("chapters/") and total > PAGE_BUDGET:
+        return [f"page weighs {total} bytes > {PAGE_BUDGET}: {largest}"]
+    return []
+
+
 def test_page(browser_context, base_url, screenshot_dir, page_path):
-    """Desktop width, light theme: every check, and a full-page screenshot."""
-    before = len(browser_context.offline_requests)
-    page, errors = _open(browser_context, base_url, page_path)
+    """Desktop width, light theme: every check, the page's weight, axe-core, and a full-page
+    screenshot."""
+    before, sizes = len(browser_context.offline_requests), {}
+    page, errors = _open(browser_context, base_url, page_path, sizes=sizes)
     try:
         problems = _check_3d_views(page)  # first: then it pauses the one scene it loaded
         problems += _wait_for_math(page) + _check_widgets(page) + _check_images(page)
         problems += _check_contrast(page, _save_screenshot(page, screenshot_dir / _screenshot_name(page_path)))
+        problems += _check_weight(page_path, sizes)  # every image has loaded (_check_images)
+        problems += check_axe(page, page_path)
         problems += errors + _offline(browser_context, before)
     finally:
         page.close()
@@ -350,7 +354,7 @@ def test_page_phone_dark(browser_context, base_url, screenshot_dir, page_path):
     try:
         theme = page.evaluate("() => document.documentElement.dataset.theme")
         problems = [] if theme == "dark" else [f"dark theme not applied (data-theme={theme!r})"]
-        _hold_scenes(page)
+        hold_scenes(page)
         problems += _check_3d_layout(page)
         problems += _wait_for_math(page) + _check_widgets(page) + _check_images(page)
         problems += _check_phone_fit(page)

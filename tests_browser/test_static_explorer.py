@@ -4,9 +4,8 @@ For each page with an explorer: every ``<input type="range">`` has a label and a
 live readout; moving it with the keyboard changes the readout, the figure and the
 text the page reads out; the chapter-2 case (98 g on the spring, designs for 281 g)
 shows FBC above solid.  The redraw times the page records are printed (the
-targets are shown by ``benchmarks/explorer.py``, not asserted here).  Page weights:
-every chapter page, HTML and its own data and images, within 1.5 MB (scripts and
-styles served once from the site root not counted).
+targets are shown by ``benchmarks/explorer.py``, not asserted here).  Page weights
+are checked with the other page checks (``test_pages.py``).
 """
 
 from __future__ import annotations
@@ -15,12 +14,9 @@ import re
 import statistics
 
 import pytest
-from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
-from conftest import PHONE, SITE, site_pages
+from conftest import PHONE, SITE, hold_scenes, site_pages
 
-PAGE_BUDGET = 1_500_000  # bytes per chapter page
-SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "a11y/", "searchindex.js")
 
 
 def explorer_pages() -> list[str]:
@@ -35,6 +31,7 @@ def _open(context, base_url, path, viewport=None):
     if viewport:
         page.set_viewport_size(viewport)
     page.goto(f"{base_url}/{path}", wait_until="load")
+    hold_scenes(page)  # the explorers are tested here, not the 3D scenes
     page.wait_for_function("() => [...document.querySelectorAll('.elastolab-explorer')]"
                            ".every(e => e.dataset.ready === 'true' && e.querySelector('.main-svg'))")
     return page, errors
@@ -137,36 +134,3 @@ def test_explorer_fits_a_phone(browser_context, base_url, screenshot_dir, path):
     finally:
         page.close()
     assert not errors, errors
-
-
-def _page_weight(context, base_url, path) -> tuple[int, dict]:
-    page = context.new_page()
-    sizes = {}
-
-    def record(response):
-        local = response.url.removeprefix(base_url + "/").split("?")[0]
-        if response.ok and not local.startswith(SHARED):
-            try:
-                sizes[local] = len(response.body())
-            except Exception:
-                pass
-    page.on("response", record)
-    try:
-        page.goto(f"{base_url}/{path}", wait_until="load")
-        page.evaluate("async () => { for (let y = 0; y < document.body.scrollHeight; y += 600) "
-                      "{ window.scrollTo(0, y); await new Promise(r => setTimeout(r, 30)); } }")
-        try:
-            page.wait_for_load_state("networkidle", timeout=10_000)
-        except PlaywrightTimeout:
-            pass
-    finally:
-        page.close()
-    return sum(sizes.values()), sizes
-
-
-@pytest.mark.parametrize("path", [p for p in site_pages() if p.startswith("chapters/")])
-def test_page_weight_within_budget(browser_context, base_url, path):
-    total, sizes = _page_weight(browser_context, base_url, path)
-    largest = sorted(sizes.items(), key=lambda kv: -kv[1])[:4]
-    print(f"\n{path}: {total / 1e6:.3f} MB (" + ", ".join(f"{k} {v / 1e3:.0f} kB" for k, v in largest) + ")")
-    assert total <= PAGE_BUDGET, f"{path}: {total} bytes > {PAGE_BUDGET}: {largest}"
