@@ -93,11 +93,9 @@ class CorrectionDynamics:
         # The same two maps on the stacked state z = (dx, a), N rows of 3 (one matmul a step):
         self.state_transition = np.vstack([self.phi.T, self.gamma])  # dx_{k+1} = z_k @ this
         self.state_output = np.vstack([self.output.T, [0.0, a1]])     # (dy, dy') = z @ this
-        # One step of both at once: z_k @ step_map = (dx_{k+1}, output of (dx_{k+1}, a_k)).
-        held = np.zeros((3, 3))
-        held[2, 2] = 1.0  # a_k is still held at t_{k+1}
-        self.step_map = np.hstack([self.state_transition,
-                                   np.hstack([self.state_transition, held[:, 2:]]) @ self.state_output])
+        # One step of both at once: z_k @ step_map = (dx_{k+1}, output of z_{k+1} = (dx_{k+1}, a_k)).
+        next_state = np.hstack([self.state_transition, [[0.0], [0.0], [1.0]]])  # a_k still held
+        self.step_map = np.hstack([self.state_transition, next_state @ self.state_output])
         # Output of the free deviation j = 1..S steps after T (the TCP holds the goal).
         powers = [np.linalg.matrix_power(self.phi, j) for j in range(1, self.settling_steps + 1)]
         self.settling_output = np.array([self.output @ p for p in powers]).reshape(-1, 2, 2)
