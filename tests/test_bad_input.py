@@ -20,6 +20,7 @@ import elastolab as el
 from elastolab.cli import main
 from elastolab.designs import shaping
 from elastolab.designs.dqn import agent as checkpoint
+from elastolab.designs.dqn import feedback
 from elastolab.evaluation import experiments, testbed
 from elastolab.model.simulator import ExactSolution
 from elastolab.presentation import delta
@@ -105,6 +106,9 @@ CASES = {
     "design reference None": (lambda: el.design("fbc", None, LOAD), ["reference", "Trajectory", "NoneType"]),
     "design load string": (lambda: el.design("fbc", REF, "x"), ["load", "ElasticLoad", "str"]),
     "shaper load None": (lambda: shaping.zv(REF, None), ["load", "ElasticLoad", "NoneType"]),
+    "law gains negative": (lambda: feedback.validated_gains(gains=(1.0, -2.0)), ["gains", ">= 0", "-2.0"]),
+    "law rate gains nan": (lambda: feedback.validated_gains(rate_gains=(math.nan,)), ["rate_gains", "finite", "nan"]),
+    "law gains empty": (lambda: feedback.validated_gains(gains=()), ["gains", "finite numbers", "[]"]),
     # evaluation
     "experiment kind": (lambda: experiments.run_experiment("speed", runs=1), ["experiment", "'time', 'mass'", "'speed'"]),
     "experiment runs": (lambda: experiments.run_experiment("time", runs=0), ["runs", "integer >= 1", "got 0"]),

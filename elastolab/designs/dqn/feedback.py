@@ -15,7 +15,6 @@ import numpy as np
 
 from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
-from ...model.scenario import PAPER
 from ...model.trajectory import Trajectory, rest_to_rest
 from .dynamics import ACTIONS, CorrectionDynamics
 from .smoothing import smooth_corrections
@@ -66,6 +65,12 @@ def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTB
     check.non_negative("feedforward", feedforward, "s^2")
     envs = VectorElasticHandling(1, load, control_step=control_step, reference=reference,
                                  observation="markov")
+    return rollout(_law(gain, rate_gain, feedforward), envs)[0]
+
+
+def _law(gain, rate_gain, feedforward: float):
+    """The policy obs (N, 3) -> action indices of a = k_ff y_ref'' + k_e e + k_rate e', rounded
+    to the grid (``gain`` and ``rate_gain``: numbers, or one per environment copy)."""
     spacing = ACTIONS[1] - ACTIONS[0]
 
     def policy(obs):
@@ -74,7 +79,7 @@ def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTB
         a = feedforward * drive + gain * e + rate_gain * rate
         return np.clip(np.rint((a - ACTIONS[0]) / spacing), 0, ACTIONS.size - 1).astype(int)
 
-    return rollout(policy, envs)[0]
+    return policy
 
 
 def linear_feedback_design(reference: Trajectory, load: ElasticLoad = TESTBED,
@@ -148,16 +153,15 @@ def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
     >>> (k_e, k_rate), score < 1.0
     ((5.0, 0.06), True)
     """
-    validator = Validator(validation_cases(time_fraction, load.mass), 1, load,
+    check.non_negative("feedforward", feedforward, "s^2")
+    for name, values in (("gains", gains), ("rate_gains", rate_gains)):
+        values = np.asarray(values, dtype=float)
+        if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)) or np.any(values < 0):
+            raise ValueError(f"{name} must hold finite numbers >= 0; got {values.tolist()}")
+    pairs = np.array([(k_e, k_rate) for k_e in gains for k_rate in rate_gains], dtype=float)
+    # every pair of the grid is one copy of the environment: one rollout a motion time
+    validator = Validator(validation_cases(time_fraction, load.mass), len(pairs), load,
                           {"observation": "markov"}, smoothing or {})
-    scores = {}
-    for k_e in gains:
-        for k_rate in rate_gains:
-            corrections = {t: linear_feedback_corrections(rest_to_rest(PAPER.distance, t), load,
-                                                          k_e, k_rate, feedforward=feedforward)
-                           for t in validator.envs}
-            residuals = np.array([m(corrections[c.duration])
-                                  for c, m in zip(validator.cases, validator.maps)])
-            scores[k_e, k_rate] = float(validator.score(residuals)[0])
-    (k_e, k_rate), score = min(scores.items(), key=lambda item: item[1])
-    return float(k_e), float(k_rate), score
+    scores = validator.score(validator.policy_residuals(_law(*pairs.T, feedforward)))
+    best = int(np.argmin(scores))  # the first of equal scores, in grid order
+    return float(pairs[best, 0]), float(pairs[best, 1]), float(scores[best])

@@ -187,8 +187,12 @@ class Validator:
 
     def residuals(self, weights: dict) -> np.ndarray:
         """Residuals (cases, count) in m/s^2 of every network's greedy policy."""
-        corrections = {t: rollout(lambda obs: greedy(weights, obs[:, None, :])[:, 0], envs)
-                       for t, envs in self.envs.items()}
+        return self.policy_residuals(lambda obs: greedy(weights, obs[:, None, :])[:, 0])
+
+    def policy_residuals(self, policy) -> np.ndarray:
+        """Residuals (cases, count) in m/s^2 of ``policy``: observations (count, size) of the
+        ``count`` environment copies to their action indices (count,)."""
+        corrections = {t: rollout(policy, envs) for t, envs in self.envs.items()}
         return np.array([m(corrections[c.duration]) for c, m in zip(self.cases, self.maps)])
 
     def score(self, residuals: np.ndarray) -> np.ndarray:
