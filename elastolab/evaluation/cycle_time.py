@@ -32,7 +32,7 @@ from .. import _validation as check
 from ..designs.registry import design
 from ..model.load import ElasticLoad
 from ..model.scenario import PAPER
-from ..model.polynomials import derivative_coefficients
+from ..model.polynomials import derivative_coefficients, horner
 from ..model.trajectory import Trajectory, rest_to_rest
 from .analysis import first_crossing
 from .metrics import residual_acceleration, residual_floor
@@ -63,17 +63,29 @@ def peak(u: Trajectory, derivative: int) -> float:
     1.875
     """
     derivative = check.integer_at_least("derivative", derivative, 0)
-    best = 0.0
-    for coefficients, h in zip(u.coefficients, u.piece_lengths):
-        poly = derivative_coefficients(coefficients, derivative)
-        slope = derivative_coefficients(poly, 1)
-        s = [0.0, 1.0]
-        if np.any(slope != 0.0):
-            roots = np.polynomial.polynomial.polyroots(np.trim_zeros(slope, "b")) if np.any(slope[1:]) else []
-            s += [r.real for r in np.atleast_1d(roots) if abs(r.imag) < 1e-9 and 0.0 < r.real < 1.0]
-        values = np.polynomial.polynomial.polyval(np.array(s), poly) / h**derivative
-        best = max(best, float(np.max(np.abs(values))))
-    return best
+    poly = derivative_coefficients(u.coefficients, derivative)   # (pieces, n) in s of each piece
+    ends = np.broadcast_to([0.0, 1.0], (len(poly), 2))
+    s = np.concatenate([ends, _stationary_points(derivative_coefficients(poly, 1))], axis=1)
+    values = horner(poly[:, None, :], s) / u.piece_lengths[:, None] ** derivative
+    return float(np.nanmax(np.abs(values)))
+
+
+def _stationary_points(slope: np.ndarray) -> np.ndarray:
+    """The real roots in (0, 1) of each row's polynomial ``slope`` (pieces, m), NaN-padded to
+    (pieces, m - 1): eigenvalues of the companion matrices, all pieces of one degree at once."""
+    pieces, width = slope.shape
+    roots = np.full((pieces, max(width - 1, 0)), np.nan)
+    nonzero = slope != 0.0
+    degree = np.where(nonzero.any(axis=1), width - 1 - np.argmax(nonzero[:, ::-1], axis=1), 0)
+    for d in np.unique(degree[degree > 0]):
+        rows = np.flatnonzero(degree == d)
+        companion = np.zeros((rows.size, d, d))
+        companion[:, np.arange(1, d), np.arange(d - 1)] = 1.0
+        companion[:, :, -1] = -slope[rows, :d] / slope[rows, d:d + 1]
+        z = np.linalg.eigvals(companion)
+        inside = (np.abs(z.imag) < 1e-9) & (z.real > 0.0) & (z.real < 1.0)
+        roots[rows, :d] = np.where(inside, z.real, np.nan)
+    return roots
 
 
 def paper_move_limits(distance: float = PAPER.distance, duration: float = PAPER.duration, degree: int = 9) -> TcpLimits:
