@@ -14,10 +14,12 @@ from __future__ import annotations
 import functools
 import http.server
 import os
+import re
 import shutil
 import tempfile
 import threading
 from pathlib import Path
+from urllib.parse import urljoin, urlsplit
 
 import pytest
 
@@ -121,8 +123,6 @@ def browser_context():
 
 def is_local(url: str) -> bool:
     """True for addresses that do not leave the machine."""
-    from urllib.parse import urlsplit
-
     parts = urlsplit(url)
     if parts.scheme in {"data", "about", "blob", "javascript"}:
         return True
@@ -145,9 +145,6 @@ def screenshot_dir():
 
 def goto(page, base_url, page_path, timeout=60_000) -> None:
     """Load ``page_path``; for a redirect page (index.html -> book/intro.html) the page it leads to."""
-    import re
-    from urllib.parse import urljoin
-
     page.goto(f"{base_url}/{page_path}", wait_until="load", timeout=timeout)
     redirect = re.search(r'http-equiv="Refresh" content="0; url=([^"]+)"', (SITE / page_path).read_text())
     if redirect:  # the checks are for the page it leads to
