@@ -35,6 +35,8 @@ def test_inverse_spring_profile_is_fbc_without_cubic_term_and_exact_with_it():
     u = InverseSpringProfile(REF, stiff)
     h = 1e-6
     np.testing.assert_allclose(u(0.13, 1), (u(0.13 + h) - u(0.13 - h)) / (2 * h), rtol=1e-6)
+    one_at_a_time = np.array([u.scalar_evaluator(1)(float(x)) for x in t]).T  # the ODE's view
+    np.testing.assert_allclose(one_at_a_time, [u(t), u(t, 1)], rtol=1e-14, atol=1e-16)
     solid = residual_stiffening(REF, stiff)
     assert residual_stiffening(u, stiff) < 1e-6 * solid  # flatness survives the nonlinearity
     # the linear design does not: it is tuned to the wrong spring

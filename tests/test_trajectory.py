@@ -102,3 +102,21 @@ def test_duration_range_ends_are_accepted(duration):
 def test_sample_times_refuse_more_than_the_budget():
     with pytest.raises(ValueError, match="30,000,000"):
         el.rest_to_rest(0.55, 1e5).sample_times(after=1.0, step=1e-4)
+
+
+@pytest.mark.parametrize("trajectory", [
+    el.rest_to_rest(0.55, 0.4),
+    el.fbc(el.rest_to_rest(-0.3, 1.2, start=0.1), el.TESTBED),
+    el.Trajectory([0.1, 0.25, 0.3, 0.7], [[0.0, 1.0, -2.0], [3.0, 0.5, 0.0], [1.0, -1.0, 4.0]]),
+])
+def test_scalar_evaluator_gives_the_array_evaluation(trajectory):
+    """One time at a time (for ODE right-hand sides), equal to __call__ everywhere, breakpoints
+    and the held ends included."""
+    evaluate = trajectory.scalar_evaluator(3)
+    t = np.concatenate([np.linspace(trajectory.start_time - 0.1, trajectory.duration + 0.1, 401),
+                        trajectory.breakpoints])
+    values = np.array([evaluate(float(x)) for x in t]).T
+    for j in range(4):
+        np.testing.assert_allclose(values[j], trajectory(t, j), rtol=1e-14, atol=0.0)
+    with pytest.raises(ValueError, match="order"):
+        trajectory.scalar_evaluator(-1)

@@ -54,17 +54,20 @@ class StiffeningLoad:
 
     def spring_force(self, w):
         """c w + c3 w^3 in N for a stretch w = u - y in m (the course's deflection with its sign turned)."""
-        w = np.asarray(w, dtype=float)
+        w = w if isinstance(w, float) else np.asarray(w, dtype=float)
         return self.linear.stiffness * w + self.cubic * w**3
 
     def deflection_for_force(self, force):
-        """The deflection w (m) whose spring force is ``force`` (N): Newton from the linear guess."""
-        force = np.asarray(force, dtype=float)
+        """The deflection w (m) whose spring force is ``force`` (N): Newton from the linear guess.
+
+        A float gives a float (no array overhead: an ODE right-hand side calls it at every step).
+        """
+        force = force if isinstance(force, float) else np.asarray(force, dtype=float)
         w = force / self.linear.stiffness
         for _ in range(60):
             step = (self.spring_force(w) - force) / (self.linear.stiffness + 3.0 * self.cubic * w**2)
             w = w - step
-            if np.all(np.abs(step) <= 1e-15 * (1.0 + np.abs(w))):
+            if np.all(abs(step) <= 1e-15 * (1.0 + abs(w))):
                 break
         return w
 
@@ -90,20 +93,38 @@ class InverseSpringProfile:
             return self.reference(t, 1) + m * self.reference(t, 3) / stiffness
         raise ValueError(f"derivative must be 0 or 1; got {derivative!r}")
 
+    def scalar_evaluator(self, order: int = 1):
+        """t (a float) -> (u(t), u'(t)), as :meth:`Trajectory.scalar_evaluator
+        <elastolab.model.trajectory.Trajectory.scalar_evaluator>` (``order`` 0 or 1)."""
+        if order not in (0, 1):
+            raise ValueError(f"order must be 0 or 1; got {order!r}")
+        reference = self.reference.scalar_evaluator(3)
+        m, c, c3 = self.load.linear.mass, self.load.linear.stiffness, self.load.cubic
+
+        def evaluate(t: float) -> tuple:
+            position, rate, acceleration, jerk = reference(t)
+            w = self.load.deflection_for_force(m * acceleration)
+            return (position + w, rate + m * jerk / (c + 3.0 * c3 * w * w))[:order + 1]
+
+        return evaluate
+
 
 def simulate_stiffening(u, plant: StiffeningLoad, t):
     """Object position, velocity and acceleration (m, m/s, m/s^2) under TCP profile ``u``.
 
-    ``u`` is anything callable as ``u(t, derivative)`` for derivatives 0 and 1
-    with a ``duration`` (a Trajectory or an InverseSpringProfile); the object
-    starts at rest at u(0).
+    ``u`` is a Trajectory or an InverseSpringProfile: callable as ``u(t, derivative)``
+    for derivatives 0 and 1, with a ``duration`` and a ``scalar_evaluator`` (the
+    right-hand side reads u and u' at one time per call); the object starts at
+    rest at u(0).
     """
     t = np.asarray(t, dtype=float)
     m, d = plant.linear.mass, plant.linear.damping
+    tcp = u.scalar_evaluator(1)
 
     def rhs(time, x):
-        w, w_dot = float(u(time)) - x[0], float(u(time, 1)) - x[1]
-        return [x[1], (float(plant.spring_force(w)) + d * w_dot) / m]
+        position, rate = tcp(float(time))
+        w, w_dot = position - float(x[0]), rate - float(x[1])
+        return [x[1], (plant.spring_force(w) + d * w_dot) / m]
 
     period = 2.0 * np.pi / plant.linear.natural_frequency
     sol = solve_ivp(rhs, (t[0], t[-1]), [float(u(t[0])), 0.0], method="DOP853", rtol=1e-10,

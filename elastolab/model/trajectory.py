@@ -10,6 +10,7 @@ solves eq. (7) exactly for such inputs.
 
 from __future__ import annotations
 
+import bisect
 import math
 
 import numpy as np
@@ -133,6 +134,46 @@ class Trajectory:
         if derivative == 0:
             return np.where(before, self.start, np.where(after, self.goal, value))
         return np.where(before | after, 0.0, value)
+
+    def scalar_evaluator(self, order: int = 1):
+        """A function of one time t (a float): the tuple (u(t), u'(t), ..., u^(order)(t)).
+
+        The same values as ``self(t, j)`` (the same Horner scheme), without numpy's
+        per-call overhead: about a microsecond a derivative instead of tens, for
+        an ODE right-hand side that needs the profile at one time per call.
+
+        Examples
+        --------
+        >>> ramp = Trajectory([0.0, 2.0], [[0.0, 1.0]])
+        >>> ramp.scalar_evaluator(1)(1.0), ramp.scalar_evaluator(1)(5.0)
+        ((0.5, 0.5), (1.0, 0.0))
+        """
+        check.integer_at_least("order", order, 0)
+        b = self.breakpoints.tolist()
+        lengths = self.piece_lengths.tolist()
+        tables = [derivative_coefficients(self.coefficients, j)[:, ::-1].tolist()
+                  for j in range(order + 1)]  # descending, for Horner
+        before = (self.start,) + (0.0,) * order
+        after = (self.goal,) + (0.0,) * order
+
+        def evaluate(t: float) -> tuple:
+            if t < b[0]:
+                return before
+            if t >= b[-1]:
+                return after
+            k = bisect.bisect_right(b, t) - 1
+            h = lengths[k]
+            s = (t - b[k]) / h
+            values = []
+            for j, table in enumerate(tables):
+                coefficients = table[k]
+                value = coefficients[0]
+                for c in coefficients[1:]:
+                    value = value * s + c
+                values.append(value / h**j)
+            return tuple(values)
+
+        return evaluate
 
     def derivatives(self, t, order: int) -> np.ndarray:
         """Stack of derivatives 0..``order`` at ``t``: shape (order + 1, *t.shape)."""
