@@ -109,6 +109,8 @@ CASES = {
     "law gains negative": (lambda: feedback.validated_gains(gains=(1.0, -2.0)), ["gains", ">= 0", "-2.0"]),
     "law rate gains nan": (lambda: feedback.validated_gains(rate_gains=(math.nan,)), ["rate_gains", "finite", "nan"]),
     "law gains empty": (lambda: feedback.validated_gains(gains=()), ["gains", "finite numbers", "[]"]),
+    "law returns gains inf": (lambda: feedback.training_returns(gains=(math.inf,)), ["gains", "finite", "inf"]),
+    "law returns feedforward": (lambda: feedback.training_returns(-1.0), ["feedforward", ">= 0", "-1"]),
     # evaluation
     "experiment kind": (lambda: experiments.run_experiment("speed", runs=1), ["experiment", "'time', 'mass'", "'speed'"]),
     "experiment runs": (lambda: experiments.run_experiment("time", runs=0), ["runs", "integer >= 1", "got 0"]),

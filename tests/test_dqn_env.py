@@ -11,7 +11,7 @@ import elastolab as el
 from elastolab.designs.dqn import ACTIONS, ENV_ID, ElasticHandlingEnv, VectorElasticHandling
 from elastolab.designs.dqn.smoothing import deployed, raw_profile
 from elastolab.designs.dqn.vector_env import (ACTION_PENALTY, OBSERVATION_SCALE,
-                                      REFERENCE_ACCELERATION_SCALE)
+                                      REFERENCE_ACCELERATION_SCALE, episode_return, rollout)
 
 
 @pytest.mark.parametrize("kwargs", [{}, dict(observation="markov"),
@@ -131,6 +131,31 @@ def test_vector_env_agrees_with_single_env():
         env.reset()
         total = sum(env.step(int(a))[1] for a in actions[:, i])
         assert total == pytest.approx(totals[i], rel=1e-12)
+
+
+@pytest.mark.parametrize("observation", ["error", "markov"])
+def test_episode_return_is_what_the_gymnasium_env_pays(observation):
+    """A feedback law's episode in 3 copies: its corrections and return are the single env's."""
+    def law(obs):  # a = 1.5 e + 0.03 e' (+ (m/c) y_ref''), rounded to the grid, one gain a copy
+        a = (np.array([0.5, 1.5, 3.0]) * obs[:, 0] * OBSERVATION_SCALE[0]
+             + 0.03 * obs[:, 1] * OBSERVATION_SCALE[1])
+        if observation == "markov":
+            a += el.TESTBED.mass / el.TESTBED.stiffness * REFERENCE_ACCELERATION_SCALE * obs[:, 2]
+        return np.clip(np.rint((a - ACTIONS[0]) / (ACTIONS[1] - ACTIONS[0])), 0, 100).astype(int)
+
+    envs = VectorElasticHandling(3, observation=observation)
+    returns, corrections = episode_return(law, envs), rollout(law, envs)
+    env = ElasticHandlingEnv(observation=observation)
+    for i in range(3):
+        obs, _ = env.reset()
+        total, done, k = 0.0, False, 0
+        while not done:
+            action = int(law(np.repeat(obs[None], 3, axis=0))[i])
+            assert ACTIONS[action] == corrections[i, k]
+            obs, reward, done, _, _ = env.step(action)
+            total, k = total + reward, k + 1
+        assert total == pytest.approx(returns[i], rel=1e-12)
+    assert len(set(returns.round(6))) == 3   # three laws, three returns
 
 
 def test_uncorrected_episode_ends_with_the_solid_swing():

@@ -4,11 +4,12 @@ import numpy as np
 import pytest
 
 import elastolab as el
+from elastolab.designs.dqn import ACTIONS, ElasticHandlingEnv
 from elastolab.designs.dqn.feedback import (closed_loop_eigenvalues, linear_feedback_corrections,
-                                    linear_feedback_design)
+                                    law_residuals, linear_feedback_design, training_returns)
 from elastolab.designs.dqn.smoothing import smooth, smooth_corrections
 from elastolab.designs.dqn.tracking_error import error_equation
-from elastolab.designs.dqn.validation import FINE_TIMES, ResidualMap
+from elastolab.designs.dqn.validation import FINE_TIMES, Case, ResidualMap
 
 LOAD = el.TESTBED
 
@@ -156,3 +157,32 @@ def test_laws_linear_in_the_observation_chosen_on_held_out_cases_nearly_meet_the
         if t == 0.4:
             assert el.residual_acceleration(u, LOAD) < (1 - target.training_reduction) * solid
     assert np.mean(np.array(ratios) < 1.0) >= 0.75 and max(ratios) < 1.5
+
+
+@pytest.mark.parametrize("feedforward", [0.0, LOAD.mass / LOAD.stiffness])
+def test_training_returns_are_what_the_gymnasium_env_pays_the_laws(feedforward):
+    pairs, returns = training_returns(feedforward, LOAD, gains=(1.0, 8.0), rate_gains=(0.03, 0.06))
+    assert pairs.tolist() == [[1.0, 0.03], [1.0, 0.06], [8.0, 0.03], [8.0, 0.06]]
+    for (k_e, k_rate), expected in zip(pairs, returns):
+        corrections = linear_feedback_corrections(el.rest_to_rest(0.55, 0.4), LOAD, k_e, k_rate,
+                                                  feedforward=feedforward)
+        env = ElasticHandlingEnv(observation="markov")
+        env.reset()
+        total = sum(env.step(int(np.argmin(np.abs(ACTIONS - a))))[1] for a in corrections)
+        assert total == pytest.approx(expected, rel=1e-12)
+
+
+def test_law_residuals_of_a_grid_are_the_exact_residuals_of_each_law():
+    """The fast search (one rollout a motion time for the whole grid) against each law's
+    smoothed design and the exact metric, on motion times and masses."""
+    cases = [Case(0.47, 0.281), Case(0.62, 0.281, 0.2), Case(0.4, 0.2)]
+    k_ff, smoothing = LOAD.mass / LOAD.stiffness, {"jerk_weight": 1e-12}
+    pairs, residuals, solid = law_residuals(cases, k_ff, LOAD, smoothing, (1.5, 8.0), (0.06,))
+    for j, (k_e, k_rate) in enumerate(pairs):
+        for i, case in enumerate(cases):
+            u = linear_feedback_design(el.rest_to_rest(0.55, case.duration), LOAD, k_e, k_rate,
+                                       feedforward=k_ff, **smoothing)
+            plant = LOAD.with_mass(case.mass)
+            assert residuals[i, j] == pytest.approx(el.residual_acceleration(u, plant), abs=1e-3)
+            assert solid[i] == pytest.approx(
+                el.residual_acceleration(el.rest_to_rest(0.55, case.duration), plant), rel=1e-9)

@@ -32,7 +32,7 @@ from ...model.trajectory import Trajectory
 from .config import DQNConfig
 from .policy import PARAMETERS, checked_weights, greedy
 from .smoothing import raw_profile, smooth_corrections
-from .vector_env import VectorElasticHandling, rollout
+from .vector_env import VectorElasticHandling, episode_return, rollout
 
 __all__ = ["Agent", "METHOD_OBSERVATIONS", "DATA", "SHIPPED", "save", "load", "shipped_agent", "agent_for",
            "WEIGHTS_FILE", "CONFIG_FILE", "LOG_FILE"]
@@ -75,11 +75,21 @@ class Agent:
 
     def corrections(self, reference: Trajectory, load: ElasticLoad) -> np.ndarray:
         """The greedy corrections a_k in m, run in simulation with ``load``."""
+        return rollout(self._policy, self._episode(reference, load))[0]
+
+    def episode_return(self, reference: Trajectory, load: ElasticLoad) -> float:
+        """What the greedy policy earns in the episode of ``reference`` on ``load``: the sum of
+        eq. (18)'s rewards, undiscounted (the objective its training maximises)."""
+        return float(episode_return(self._policy, self._episode(reference, load))[0])
+
+    def _policy(self, obs: np.ndarray) -> np.ndarray:
+        return greedy(self.weights, obs[:, None, :])[:, 0]
+
+    def _episode(self, reference: Trajectory, load: ElasticLoad) -> VectorElasticHandling:
         c = self.config
-        envs = VectorElasticHandling(1, load, control_step=c.control_step,
+        return VectorElasticHandling(1, load, control_step=c.control_step,
                                      settling_time=c.settling_time, reference=reference,
                                      **c.env_options)
-        return rollout(lambda obs: greedy(self.weights, obs[:, None, :])[:, 0], envs)[0]
 
     def raw_profile(self, reference: Trajectory, load: ElasticLoad) -> Trajectory:
         """p(t) = y_ref(t) + a_k (eq. 16): the step profile before smoothing."""

@@ -20,9 +20,10 @@ from .dynamics import ACTIONS, CorrectionDynamics
 from .smoothing import smooth_corrections
 from .validation import Validator, validation_cases
 from .vector_env import (OBSERVATION_SCALE, REFERENCE_ACCELERATION_SCALE, VectorElasticHandling,
-                         rollout)
+                         episode_return, rollout)
 
-__all__ = ["linear_feedback_corrections", "linear_feedback_design", "closed_loop_eigenvalues"]
+__all__ = ["linear_feedback_corrections", "linear_feedback_design", "closed_loop_eigenvalues",
+           "validated_gains", "law_residuals", "training_returns", "GAIN_GRID", "RATE_GAIN_GRID"]
 
 
 def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTBED,
@@ -153,15 +154,70 @@ def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
     >>> (k_e, k_rate), score < 1.0
     ((5.0, 0.06), True)
     """
+    pairs, residuals, validator = _on_cases(validation_cases(time_fraction, load.mass), feedforward,
+                                            load, smoothing, gains, rate_gains)
+    scores = validator.score(residuals)
+    best = int(np.argmin(scores))  # the first of equal scores, in grid order
+    return float(pairs[best, 0]), float(pairs[best, 1]), float(scores[best])
+
+
+def law_residuals(cases, feedforward: float = 0.0, load: ElasticLoad = TESTBED,
+                  smoothing: dict | None = None, gains=GAIN_GRID,
+                  rate_gains=RATE_GAIN_GRID) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every law of the grid on ``cases`` (:class:`~.validation.Case`), designed with ``load``.
+
+    Returns (pairs (n, 2) of (k_e, k_rate) in grid order, residuals (cases, n) in
+    m/s^2, solid's residual (cases,)), the residuals from
+    :class:`~.validation.ResidualMap` (within 1e-3 m/s^2 of the exact metric):
+    a whole grid in about a second, for a search; check a chosen law with
+    :func:`linear_feedback_design` and the exact metric.
+
+    Examples
+    --------
+    >>> from elastolab.designs.dqn.validation import Case
+    >>> pairs, residuals, solid = law_residuals([Case(0.4, 0.281)], gains=(0.0,), rate_gains=(0.0,))
+    >>> round(float(residuals[0, 0] / solid[0]), 6)   # no feedback, no feed-forward: solid
+    1.0
+    """
+    pairs, residuals, validator = _on_cases(cases, feedforward, load, smoothing, gains, rate_gains)
+    return pairs, residuals, np.array([m.solid for m in validator.maps])
+
+
+def _on_cases(cases, feedforward, load, smoothing, gains, rate_gains):
+    """(pairs, residuals (cases, n), the Validator): every pair of the grid is one copy of the
+    environment, so one rollout a motion time."""
     check.non_negative("feedforward", feedforward, "s^2")
+    pairs = _gain_pairs(gains, rate_gains)
+    validator = Validator(cases, len(pairs), load, {"observation": "markov"}, smoothing or {})
+    return pairs, validator.policy_residuals(_law(*pairs.T, feedforward)), validator
+
+
+def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
+                     gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID,
+                     duration: float = 0.4) -> tuple[np.ndarray, np.ndarray]:
+    """What each law of the grid earns in the agents' training episode: the objective they learn.
+
+    The return is the undiscounted sum of eq. (18)'s rewards in the episode from
+    rest at motion time ``duration`` on ``load`` (the training case), as
+    :func:`~elastolab.designs.dqn.vector_env.episode_return` counts it.
+    Returns (pairs (n, 2) of (k_e, k_rate) in grid order, returns (n,)).
+
+    Examples
+    --------
+    >>> pairs, returns = training_returns(gains=(0.0, 5.0), rate_gains=(0.06,))
+    >>> pairs.tolist(), bool(returns[1] > returns[0])    # feedback earns more than none
+    ([[0.0, 0.06], [5.0, 0.06]], True)
+    """
+    check.non_negative("feedforward", feedforward, "s^2")
+    pairs = _gain_pairs(gains, rate_gains)
+    envs = VectorElasticHandling(len(pairs), load, duration, observation="markov")
+    return pairs, episode_return(_law(*pairs.T, feedforward), envs)
+
+
+def _gain_pairs(gains, rate_gains) -> np.ndarray:
+    """Every (k_e, k_rate) of the two grids, k_rate varying fastest: shape (n, 2)."""
     for name, values in (("gains", gains), ("rate_gains", rate_gains)):
         values = np.asarray(values, dtype=float)
         if values.ndim != 1 or values.size == 0 or not np.all(np.isfinite(values)) or np.any(values < 0):
             raise ValueError(f"{name} must hold finite numbers >= 0; got {values.tolist()}")
-    pairs = np.array([(k_e, k_rate) for k_e in gains for k_rate in rate_gains], dtype=float)
-    # every pair of the grid is one copy of the environment: one rollout a motion time
-    validator = Validator(validation_cases(time_fraction, load.mass), len(pairs), load,
-                          {"observation": "markov"}, smoothing or {})
-    scores = validator.score(validator.policy_residuals(_law(*pairs.T, feedforward)))
-    best = int(np.argmin(scores))  # the first of equal scores, in grid order
-    return float(pairs[best, 0]), float(pairs[best, 1]), float(scores[best])
+    return np.array([(k_e, k_rate) for k_e in gains for k_rate in rate_gains], dtype=float)

@@ -17,7 +17,7 @@ from .dynamics import ACTIONS, shared_dynamics
 from ...model.scenario import PAPER
 
 __all__ = ["VectorElasticHandling", "OBSERVATIONS", "OBSERVATION_SCALE",
-           "REFERENCE_ACCELERATION_SCALE", "ACTION_PENALTY", "rollout"]
+           "REFERENCE_ACCELERATION_SCALE", "ACTION_PENALTY", "rollout", "episode_return"]
 
 OBSERVATIONS = ("error", "markov")
 """``"error"``: (e, e') of eq. (17); ``"markov"``: (e, e', y_ref'') (a departure, see below)."""
@@ -178,10 +178,28 @@ def rollout(policy, envs: VectorElasticHandling) -> np.ndarray:
     >>> rollout(lambda obs: np.full(len(obs), 50), VectorElasticHandling(2)).shape
     (2, 40)
     """
+    return _episode(policy, envs)[0]
+
+
+def episode_return(policy, envs: VectorElasticHandling) -> np.ndarray:
+    """What a deterministic ``policy`` earns in one episode from rest: the sum of its rewards
+    (eq. 18, undiscounted, the settling window included), one per copy (num_envs,).
+
+    Examples
+    --------
+    >>> envs = VectorElasticHandling(1)
+    >>> float(episode_return(lambda obs: np.full(len(obs), 50), envs)[0]) < 0.0   # a = 0 pays
+    True
+    """
+    return _episode(policy, envs)[1]
+
+
+def _episode(policy, envs: VectorElasticHandling) -> tuple[np.ndarray, np.ndarray]:
     obs = envs.reset()
-    actions = []
+    actions, total = [], np.zeros(envs.num_envs)
     for _ in range(envs.steps):
         a = np.asarray(policy(obs))
-        obs, _, _ = envs.step(a)
+        obs, reward, _ = envs.step(a)
         actions.append(a)
-    return ACTIONS[np.stack(actions, axis=1)]
+        total += reward
+    return ACTIONS[np.stack(actions, axis=1)], total
