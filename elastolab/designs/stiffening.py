@@ -42,7 +42,7 @@ class StiffeningLoad:
     Examples
     --------
     >>> spring = StiffeningLoad(ElasticLoad(), cubic=2e6)
-    >>> float(spring.spring_force(0.01))   # N at 10 mm: 7.02 linear + 2 cubic
+    >>> round(float(spring.spring_force(0.01)), 9)   # N at 10 mm: 7.02 linear + 2 cubic
     9.02
     """
 
