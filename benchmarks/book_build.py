@@ -1,8 +1,9 @@
 """Book build times: a clean full build (every notebook executed) and a rebuild with no change.
 
 Target (issue 6): the clean build takes <= 5 minutes on the 2-core machine; the rebuild
-re-executes no notebook (``execute_notebooks: cache``). The build goes into a temporary folder,
-so the working ``_build`` (and its cache) is left alone. Run after ``make assets``::
+re-executes no notebook (``execute_notebooks: cache``). The build is ``make book``'s: strict,
+with ``ELASTOLAB_STATIC_BOOK=1`` (the explorers' static version). It goes into a temporary
+folder, so the working ``_build`` (and its cache) is left alone. Run after ``make assets``::
 
     .venv/bin/python benchmarks/book_build.py
 """
@@ -27,7 +28,7 @@ def build(output: Path) -> tuple[float, int, str]:
     start = time.perf_counter()
     result = subprocess.run(
         [str(JUPYTER_BOOK), "build", "-W", "-n", "--keep-going", "--path-output", str(output), "."],
-        cwd=ROOT, capture_output=True, text=True, env={**os.environ, "PYTHONWARNINGS": "ignore"},
+        cwd=ROOT, capture_output=True, text=True, env={**os.environ, "PYTHONWARNINGS": "ignore", "ELASTOLAB_STATIC_BOOK": "1"},
     )
     seconds = time.perf_counter() - start
     log = result.stdout + result.stderr
