@@ -8,7 +8,8 @@ Run: ``.venv/bin/python benchmarks/train_dqn.py MODE [--seeds N] [--smoke]``, MO
   training case, every motion time of the fine grid, the paper's masses -- on
   the ideal plant and on the virtual testbed (median of ``--runs`` runs), and
   compared with its target (:data:`elastolab.evaluation.generalisation.TARGETS`).  Prints a
-  table per method and the medians over seeds.
+  table per method and the medians over seeds; writes
+  ``elastolab/data/<method>/goal_seeds.json`` (every seed's row) for chapter 3.
 * ``--table1``: the paper's Table 1 settings (delivered: the last network),
   seeds 0..2; writes ``elastolab/data/dqn/table1_log.json`` (learning curve
   of every seed, the final raw and smoothed corrections, how bang-bang they
@@ -117,9 +118,9 @@ def goal(configs, seeds, runs, smoke, out):
                   for m in sorted(table[0]["mass_reduction"])))
         print(f" target met on the ideal plant and the testbed within {GOAL_SECONDS:g} s: "
               f"{both} of {len(table)} seeds (goal: >= 4 of 5)")
-    path = Path(out) / f"goal_{'_'.join(rows)}.json"
-    path.write_text(json.dumps(rows, indent=1) + "\n")
-    print(f"\nwritten to {path}")
+        path = (Path(out) if smoke else DATA[config.name]) / "goal_seeds.json"
+        path.write_text(json.dumps(table, indent=1) + "\n")
+        print(f"written to {path}")
 
 
 def table1(seeds, smoke, out):

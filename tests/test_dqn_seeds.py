@@ -1,0 +1,51 @@
+"""The shipped per-seed results of benchmarks/train_dqn.py --goal, and their reader."""
+
+import json
+
+import numpy as np
+import pytest
+
+from elastolab.designs.dqn.config import CONFIGS
+from elastolab.designs.dqn.seeds import GOAL_FILES, load_goal_seeds, seed_medians
+from elastolab.evaluation.generalisation import PLANT_MASSES, TARGETS
+
+
+@pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
+def test_shipped_goal_rows_are_five_seeds_judged_by_their_target(method):
+    rows = load_goal_seeds(GOAL_FILES[method])
+    assert [row["seed"] for row in rows] == [0, 1, 2, 3, 4]
+    target = TARGETS[method]
+    for row in rows:
+        assert set(row["mass_reduction"]) == set(PLANT_MASSES)
+        # met_ideal follows from the row's own numbers and the target
+        follows = (row["training_reduction"] >= target.training_reduction and row["worst_time_ratio"] < 1.0
+                   and all(row["mass_reduction"][m] > 0.0 for m in target.masses))
+        assert row["met_ideal"] == follows
+        assert row["within_time"] == (row["wall_time_s"] <= 60.0)
+        assert 0.0 < row["cpu_time_s"] <= row["wall_time_s"] * 1.05
+    medians = seed_medians(rows)
+    assert medians["training_reduction"] == pytest.approx(np.median([r["training_reduction"] for r in rows]))
+    assert medians["met"] <= min(medians["met_ideal"], medians["met_testbed"])
+    assert CONFIGS[method].episodes == 800
+
+
+@pytest.mark.parametrize("content, words", [
+    ("not json", ["goal file", "unreadable"]),
+    ("[]", ["non-empty"]),
+    ('[{"seed": 0}]', ["wall_time_s"]),
+])
+def test_unreadable_goal_file_is_named(tmp_path, content, words):
+    path = tmp_path / "goal_seeds.json"
+    path.write_text(content)
+    with pytest.raises(ValueError) as error:
+        load_goal_seeds(path)
+    assert str(path) in str(error.value) and all(w in str(error.value) for w in words)
+
+
+def test_a_non_finite_number_is_refused(tmp_path):
+    row = json.loads(GOAL_FILES["dqn"].read_text())[0]
+    row["worst_time_ratio"] = float("nan")
+    path = tmp_path / "goal_seeds.json"
+    path.write_text(json.dumps([row]))
+    with pytest.raises(ValueError, match="worst_time_ratio is not finite"):
+        load_goal_seeds(path)
