@@ -111,6 +111,7 @@ CASES = {
     "law gains empty": (lambda: feedback.validated_gains(gains=()), ["gains", "finite numbers", "[]"]),
     "law returns gains inf": (lambda: feedback.training_returns(gains=(math.inf,)), ["gains", "finite", "inf"]),
     "law returns feedforward": (lambda: feedback.training_returns(-1.0), ["feedforward", ">= 0", "-1"]),
+    "law returns starts": (lambda: feedback.training_returns(starts=[[0.0, math.nan]]), ["starts", "(n, 2)"]),
     # evaluation
     "experiment kind": (lambda: experiments.run_experiment("speed", runs=1), ["experiment", "'time', 'mass'", "'speed'"]),
     "experiment runs": (lambda: experiments.run_experiment("time", runs=0), ["runs", "integer >= 1", "got 0"]),

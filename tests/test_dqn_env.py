@@ -194,3 +194,22 @@ def test_bad_action_and_step_after_end():
         env.step(50)
     with pytest.raises(ValueError, match="reset"):
         env.step(50)
+
+
+def test_discounted_return_from_given_starts():
+    """gamma^k weights and initial errors, against the same episode stepped by hand."""
+    envs = VectorElasticHandling(2)
+    starts = np.array([[0.001, -0.02], [-0.002, 0.05]])
+
+    def law(obs):
+        return np.clip(np.rint(50 + 3 * obs[:, 0]), 0, 100).astype(int)
+
+    got = episode_return(law, envs, 0.8, starts)
+    obs, expected = envs.reset(starts), np.zeros(2)
+    for k in range(envs.steps):
+        obs, reward, _ = envs.step(law(obs))
+        expected += 0.8**k * reward
+    np.testing.assert_allclose(got, expected, rtol=1e-15)
+    assert got[0] != got[1]
+    with pytest.raises(ValueError, match="gamma"):
+        episode_return(law, envs, 1.5)

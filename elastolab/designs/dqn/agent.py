@@ -77,17 +77,30 @@ class Agent:
         """The greedy corrections a_k in m, run in simulation with ``load``."""
         return rollout(self._policy, self._episode(reference, load))[0]
 
-    def episode_return(self, reference: Trajectory, load: ElasticLoad) -> float:
-        """What the greedy policy earns in the episode of ``reference`` on ``load``: the sum of
-        eq. (18)'s rewards, undiscounted (the objective its training maximises)."""
-        return float(episode_return(self._policy, self._episode(reference, load))[0])
+    def episode_return(self, reference: Trajectory, load: ElasticLoad, gamma: float = 1.0,
+                       starts=None) -> float:
+        """What the greedy policy earns in the episode of ``reference`` on ``load``: the mean
+        over ``starts`` (initial (e, e'), shape (n, 2); default: from rest) of
+        :func:`~elastolab.designs.dqn.vector_env.episode_return` with discount ``gamma``.
+
+        Examples
+        --------
+        >>> from elastolab import rest_to_rest, TESTBED
+        >>> agent = shipped_agent("dqn")
+        >>> agent.episode_return(rest_to_rest(0.55, 0.4), TESTBED) < 0.0
+        True
+        """
+        starts = np.zeros((1, 2)) if starts is None else np.atleast_2d(np.asarray(starts, dtype=float))
+        envs = self._episode(reference, load, len(starts))
+        return float(episode_return(self._policy, envs, gamma, starts).mean())
 
     def _policy(self, obs: np.ndarray) -> np.ndarray:
         return greedy(self.weights, obs[:, None, :])[:, 0]
 
-    def _episode(self, reference: Trajectory, load: ElasticLoad) -> VectorElasticHandling:
+    def _episode(self, reference: Trajectory, load: ElasticLoad,
+                 copies: int = 1) -> VectorElasticHandling:
         c = self.config
-        return VectorElasticHandling(1, load, control_step=c.control_step,
+        return VectorElasticHandling(copies, load, control_step=c.control_step,
                                      settling_time=c.settling_time, reference=reference,
                                      **c.env_options)
 

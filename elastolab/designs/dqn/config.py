@@ -103,6 +103,11 @@ class DQNConfig:
         """Keyword arguments of the deployed smoothing (:mod:`elastolab.designs.dqn.smoothing`)."""
         return {"jerk_weight": self.jerk_weight}
 
+    def start_errors(self, rng, count: int):
+        """``count`` initial (e, e') in (m, m/s), uniform within (+-initial_error, +-initial_rate):
+        how training starts its episodes, drawn from the numpy Generator ``rng``."""
+        return rng.uniform(-1.0, 1.0, (count, 2)) * (self.initial_error, self.initial_rate)
+
     def epsilon(self, episode: int) -> float:
         """Exploration probability in ``episode`` (0-based)."""
         return max(self.exploration_min, math.exp(-self.exploration_decay * episode))

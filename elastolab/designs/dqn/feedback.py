@@ -193,14 +193,29 @@ def _on_cases(cases, feedforward, load, smoothing, gains, rate_gains):
 
 
 def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
-                     gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID,
-                     duration: float = 0.4) -> tuple[np.ndarray, np.ndarray]:
-    """What each law of the grid earns in the agents' training episode: the objective they learn.
+                     gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID, duration: float = 0.4,
+                     gamma: float = 1.0, starts=None) -> tuple[np.ndarray, np.ndarray]:
+    """What each law of the grid earns in the agents' training episode.
 
-    The return is the undiscounted sum of eq. (18)'s rewards in the episode from
-    rest at motion time ``duration`` on ``load`` (the training case), as
-    :func:`~elastolab.designs.dqn.vector_env.episode_return` counts it.
-    Returns (pairs (n, 2) of (k_e, k_rate) in grid order, returns (n,)).
+    Parameters
+    ----------
+    feedforward, load, gains, rate_gains
+        As in :func:`validated_gains`.
+    duration : float
+        Motion time of the episode (s); the training case is 0.4 s on ``load``.
+    gamma : float
+        Discount of :func:`~elastolab.designs.dqn.vector_env.episode_return` (1: the
+        plain sum of eq. (18)'s rewards; training discounts with its config's gamma).
+    starts : array_like (n, 2), optional
+        Initial (e, e') in (m, m/s); the return is the mean over them (default: from
+        rest; training draws them with :meth:`DQNConfig.start_errors
+        <elastolab.designs.dqn.config.DQNConfig.start_errors>`).
+
+    Returns
+    -------
+    pairs : ndarray (n, 2)
+        (k_e, k_rate) in grid order.
+    returns : ndarray (n,)
 
     Examples
     --------
@@ -208,10 +223,15 @@ def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     >>> pairs.tolist(), bool(returns[1] > returns[0])    # feedback earns more than none
     ([[0.0, 0.06], [5.0, 0.06]], True)
     """
-    check.non_negative("feedforward", feedforward, "s^2")
     pairs = _gain_pairs(gains, rate_gains)
-    envs = VectorElasticHandling(len(pairs), load, duration, observation="markov")
-    return pairs, episode_return(_law(*pairs.T, feedforward), envs)
+    check.non_negative("feedforward", feedforward, "s^2")
+    starts = np.zeros((1, 2)) if starts is None else np.atleast_2d(np.asarray(starts, dtype=float))
+    if starts.ndim != 2 or starts.shape[1] != 2 or not np.all(np.isfinite(starts)):
+        raise ValueError(f"starts must be finite (e, e') pairs of shape (n, 2); got shape {starts.shape}")
+    laws = np.repeat(pairs, len(starts), axis=0)  # every law from every start, one copy each
+    envs = VectorElasticHandling(len(laws), load, duration, observation="markov")
+    returns = episode_return(_law(*laws.T, feedforward), envs, gamma, np.tile(starts, (len(pairs), 1)))
+    return pairs, returns.reshape(len(pairs), len(starts)).mean(axis=1)
 
 
 def _gain_pairs(gains, rate_gains) -> np.ndarray:

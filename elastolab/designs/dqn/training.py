@@ -192,9 +192,8 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
             obs_seq = np.zeros((count, c.envs, steps + 1, size), np.float32)
             act_seq = np.zeros((count, c.envs, steps), np.int64)
             rew_seq = np.zeros((count, c.envs, steps))
-            half_widths = np.array([c.initial_error, c.initial_rate])
-            errors = np.concatenate([rng.uniform(-1.0, 1.0, (c.envs, 2)) for rng in rngs])
-            obs = envs.reset(errors * half_widths).reshape(count, c.envs, size).astype(np.float32)
+            errors = np.concatenate([c.start_errors(rng, c.envs) for rng in rngs])
+            obs = envs.reset(errors).reshape(count, c.envs, size).astype(np.float32)
             for k in range(steps):
                 obs_seq[:, :, k] = obs
                 action = greedy(acting, obs)

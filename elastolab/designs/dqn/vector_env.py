@@ -181,25 +181,42 @@ def rollout(policy, envs: VectorElasticHandling) -> np.ndarray:
     return _episode(policy, envs)[0]
 
 
-def episode_return(policy, envs: VectorElasticHandling) -> np.ndarray:
-    """What a deterministic ``policy`` earns in one episode from rest: the sum of its rewards
-    (eq. 18, undiscounted, the settling window included), one per copy (num_envs,).
+def episode_return(policy, envs: VectorElasticHandling, gamma: float = 1.0,
+                   errors=None) -> np.ndarray:
+    """What a deterministic ``policy`` earns in one episode, one return per copy (num_envs,).
+
+    Parameters
+    ----------
+    policy : callable
+        Observations (num_envs, observation_size) to action indices (num_envs,).
+    envs : VectorElasticHandling
+        The copies to run.
+    gamma : float
+        Discount in [0, 1]: the return is sum_k gamma^k R_{k+1} of eq. (18)'s
+        rewards, the settling window paid in the last one (1: their plain sum).
+    errors : array_like (num_envs, 2), optional
+        Initial (e, e') of every copy in (m, m/s), as training draws them
+        (default: every copy from rest).
 
     Examples
     --------
-    >>> envs = VectorElasticHandling(1)
-    >>> float(episode_return(lambda obs: np.full(len(obs), 50), envs)[0]) < 0.0   # a = 0 pays
+    >>> envs = VectorElasticHandling(2)
+    >>> still = lambda obs: np.full(len(obs), 50)            # a = 0: the plain reference
+    >>> float(episode_return(still, envs)[0]) < float(episode_return(still, envs, 0.8)[0]) < 0.0
     True
     """
-    return _episode(policy, envs)[1]
+    if not 0.0 <= gamma <= 1.0:
+        raise ValueError(f"gamma must be in [0, 1]; got {gamma!r}")
+    return _episode(policy, envs, gamma, errors)[1]
 
 
-def _episode(policy, envs: VectorElasticHandling) -> tuple[np.ndarray, np.ndarray]:
-    obs = envs.reset()
+def _episode(policy, envs: VectorElasticHandling, gamma: float = 1.0,
+             errors=None) -> tuple[np.ndarray, np.ndarray]:
+    obs = envs.reset(errors)
     actions, total = [], np.zeros(envs.num_envs)
-    for _ in range(envs.steps):
+    for k in range(envs.steps):
         a = np.asarray(policy(obs))
         obs, reward, _ = envs.step(a)
         actions.append(a)
-        total += reward
+        total += gamma**k * reward
     return ACTIONS[np.stack(actions, axis=1)], total
