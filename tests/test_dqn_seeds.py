@@ -32,7 +32,7 @@ def test_shipped_goal_rows_are_five_seeds_judged_by_their_target(method):
 @pytest.mark.parametrize("content, words", [
     ("not json", ["goal file", "unreadable"]),
     ("[]", ["non-empty"]),
-    ('[{"seed": 0}]', ["wall_time_s"]),
+    ('[{"seed": 0}]', ["misses", "wall_time_s"]),
 ])
 def test_unreadable_goal_file_is_named(tmp_path, content, words):
     path = tmp_path / "goal_seeds.json"
@@ -49,3 +49,8 @@ def test_a_non_finite_number_is_refused(tmp_path):
     path.write_text(json.dumps([row]))
     with pytest.raises(ValueError, match="worst_time_ratio is not finite"):
         load_goal_seeds(path)
+
+
+def test_no_rows_no_medians():
+    with pytest.raises(ValueError, match="at least one seed"):
+        seed_medians([])

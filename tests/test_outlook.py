@@ -48,6 +48,14 @@ def test_bad_cubic():
         StiffeningLoad(el.TESTBED, cubic=-1.0)
 
 
+def test_bad_profile_and_order():
+    plant = StiffeningLoad(el.TESTBED, cubic=1e6)
+    with pytest.raises(ValueError, match="u must be a Trajectory"):
+        simulate_stiffening(lambda t, derivative=0: 0.0 * t, plant, np.linspace(0.0, 0.1, 3))
+    with pytest.raises(ValueError, match="order"):
+        InverseSpringProfile(REF, plant).scalar_evaluator(2)
+
+
 @pytest.mark.parametrize("method, tolerance", [("solid", 0.5), ("fbc", 0.2)])
 def test_shortest_motion_time_is_where_the_residual_meets_the_tolerance(method, tolerance):
     T = shortest_motion_time(method, tolerance)

@@ -120,3 +120,5 @@ def test_scalar_evaluator_gives_the_array_evaluation(trajectory):
         np.testing.assert_allclose(values[j], trajectory(t, j), rtol=1e-14, atol=0.0)
     with pytest.raises(ValueError, match="order"):
         trajectory.scalar_evaluator(-1)
+    with pytest.raises(ValueError, match="t must be a time"):
+        evaluate(float("nan"))

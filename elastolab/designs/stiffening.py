@@ -96,7 +96,7 @@ class InverseSpringProfile:
     def scalar_evaluator(self, order: int = 1):
         """t (a float) -> (u(t), u'(t)), as :meth:`Trajectory.scalar_evaluator
         <elastolab.model.trajectory.Trajectory.scalar_evaluator>` (``order`` 0 or 1)."""
-        if order not in (0, 1):
+        if check.integer_at_least("order", order, 0) > 1:
             raise ValueError(f"order must be 0 or 1; got {order!r}")
         reference = self.reference.scalar_evaluator(3)
         m, c, c3 = self.load.linear.mass, self.load.linear.stiffness, self.load.cubic
@@ -119,6 +119,8 @@ def simulate_stiffening(u, plant: StiffeningLoad, t):
     """
     t = np.asarray(t, dtype=float)
     m, d = plant.linear.mass, plant.linear.damping
+    if not hasattr(u, "scalar_evaluator"):
+        raise ValueError(f"u must be a Trajectory or an InverseSpringProfile; got {type(u).__name__}")
     tcp = u.scalar_evaluator(1)
 
     def rhs(time, x):

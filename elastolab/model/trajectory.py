@@ -157,6 +157,8 @@ class Trajectory:
         after = (self.goal,) + (0.0,) * order
 
         def evaluate(t: float) -> tuple:
+            if t != t:
+                raise ValueError("t must be a time in s; got nan")
             if t < b[0]:
                 return before
             if t >= b[-1]:

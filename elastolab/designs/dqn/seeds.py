@@ -38,7 +38,12 @@ def load_goal_seeds(path) -> list[dict]:
         if not isinstance(rows, list) or not rows:
             raise ValueError("expected a non-empty list of seed rows")
         for row in rows:
+            missing = [key for key in _NUMBERS + _FLAGS + _MASSES if key not in row]
+            if missing:
+                raise ValueError(f"a row misses {missing}")
             for key in _NUMBERS:
+                if isinstance(row[key], bool):
+                    raise ValueError(f"{key} must be a number")
                 row[key] = float(row[key])
                 if not np.isfinite(row[key]):
                     raise ValueError(f"{key} is not finite")
@@ -47,6 +52,8 @@ def load_goal_seeds(path) -> list[dict]:
                     raise ValueError(f"{key} must be true or false")
             for key in _MASSES:
                 row[key] = {float(mass): float(value) for mass, value in row[key].items()}
+        if any(set(row["mass_reduction"]) != set(rows[0]["mass_reduction"]) for row in rows):
+            raise ValueError("every row must have the same masses")
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as error:
         raise ValueError(f"goal file {str(path)!r} is unreadable: {error}") from None
     return rows
@@ -72,6 +79,8 @@ def seed_medians(rows) -> dict:
     (2, 0.85, {0.35: 0.5})
     """
     rows = list(rows)
+    if not rows:
+        raise ValueError("rows must hold at least one seed's row; got none")
 
     def median(key):
         return float(np.median([row[key] for row in rows]))
