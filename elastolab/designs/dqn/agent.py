@@ -32,7 +32,7 @@ from ...model.trajectory import Trajectory
 from .config import DQNConfig
 from .policy import PARAMETERS, checked_weights, greedy
 from .smoothing import raw_profile, smooth_corrections
-from .vector_env import VectorElasticHandling, episode_return, rollout
+from .vector_env import VectorElasticHandling, episode_return, rollout, start_states
 
 __all__ = ["Agent", "METHOD_OBSERVATIONS", "DATA", "SHIPPED", "save", "load", "shipped_agent", "agent_for",
            "WEIGHTS_FILE", "CONFIG_FILE", "LOG_FILE"]
@@ -90,7 +90,7 @@ class Agent:
         >>> agent.episode_return(rest_to_rest(0.55, 0.4), TESTBED) < 0.0
         True
         """
-        starts = np.zeros((1, 2)) if starts is None else np.atleast_2d(np.asarray(starts, dtype=float))
+        starts = start_states(starts)
         envs = self._episode(reference, load, len(starts))
         return float(episode_return(self._policy, envs, gamma, starts).mean())
 

@@ -20,7 +20,7 @@ from .dynamics import ACTIONS, CorrectionDynamics
 from .smoothing import smooth_corrections
 from .validation import Validator, validation_cases
 from .vector_env import (OBSERVATION_SCALE, REFERENCE_ACCELERATION_SCALE, VectorElasticHandling,
-                         episode_return, rollout)
+                         episode_return, rollout, start_states)
 
 __all__ = ["linear_feedback_corrections", "linear_feedback_design", "closed_loop_eigenvalues",
            "validated_gains", "law_residuals", "training_returns", "GAIN_GRID", "RATE_GAIN_GRID"]
@@ -225,9 +225,7 @@ def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     """
     pairs = _gain_pairs(gains, rate_gains)
     check.non_negative("feedforward", feedforward, "s^2")
-    starts = np.zeros((1, 2)) if starts is None else np.atleast_2d(np.asarray(starts, dtype=float))
-    if starts.ndim != 2 or starts.shape[1] != 2 or not np.all(np.isfinite(starts)):
-        raise ValueError(f"starts must be finite (e, e') pairs of shape (n, 2); got shape {starts.shape}")
+    starts = start_states(starts)
     laws = np.repeat(pairs, len(starts), axis=0)  # every law from every start, one copy each
     envs = VectorElasticHandling(len(laws), load, duration, observation="markov")
     returns = episode_return(_law(*laws.T, feedforward), envs, gamma, np.tile(starts, (len(pairs), 1)))

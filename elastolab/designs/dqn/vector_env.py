@@ -17,7 +17,8 @@ from .dynamics import ACTIONS, shared_dynamics
 from ...model.scenario import PAPER
 
 __all__ = ["VectorElasticHandling", "OBSERVATIONS", "OBSERVATION_SCALE",
-           "REFERENCE_ACCELERATION_SCALE", "ACTION_PENALTY", "rollout", "episode_return"]
+           "REFERENCE_ACCELERATION_SCALE", "ACTION_PENALTY", "rollout", "episode_return",
+           "start_states"]
 
 OBSERVATIONS = ("error", "markov")
 """``"error"``: (e, e') of eq. (17); ``"markov"``: (e, e', y_ref'') (a departure, see below)."""
@@ -208,6 +209,22 @@ def episode_return(policy, envs: VectorElasticHandling, gamma: float = 1.0,
     if not 0.0 <= gamma <= 1.0:
         raise ValueError(f"gamma must be in [0, 1]; got {gamma!r}")
     return _episode(policy, envs, gamma, errors)[1]
+
+
+def start_states(starts=None) -> np.ndarray:
+    """Initial (e, e') in (m, m/s) as an (n, 2) array: ``starts``, or one start from rest (None).
+
+    Examples
+    --------
+    >>> start_states().tolist(), start_states([0.001, 0.0]).shape
+    ([[0.0, 0.0]], (1, 2))
+    """
+    if starts is None:
+        return np.zeros((1, 2))
+    starts = np.atleast_2d(np.asarray(starts, dtype=float))
+    if starts.ndim != 2 or starts.shape[1] != 2 or not np.all(np.isfinite(starts)):
+        raise ValueError(f"starts must be finite (e, e') pairs of shape (n, 2); got shape {starts.shape}")
+    return starts
 
 
 def _episode(policy, envs: VectorElasticHandling, gamma: float = 1.0,
