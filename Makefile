@@ -51,7 +51,9 @@ $(PACKAGE_STAMP): $(PACKAGE_FILES)
 
 ## book: build the course book strictly into _build/html (notebooks executed, cached)
 # ELASTOLAB_STATIC_BOOK=1: the explorers show only their static version (no live widget state).
+# book/execute.py first runs the chapters the cache lacks, one per core, into the build's cache.
 book: assets $(PACKAGE_STAMP)
+	ELASTOLAB_STATIC_BOOK=1 $(BIN)/python book/execute.py _build
 	ELASTOLAB_STATIC_BOOK=1 $(BIN)/jupyter-book build -W -n --keep-going .
 
 ## unit: unit tests, doctests and every notebook under nbval
