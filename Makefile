@@ -11,23 +11,31 @@ NPM_STAMP := node_modules/.installed
 .PHONY: book test unit browser assets course-check clean
 
 # The student's install (README): the package with its `course` extra, pinned by requirements.txt.
+# --no-compile: Python compiles a module when it is first imported; compiling every file that
+# pip installs up front (torch, sympy, ...) took 124 s of a 152 s set-up, against 48 s + 14 s.
+PIP := $(BIN)/pip install --quiet --no-compile
+# Two processes side by side on two cores: one numpy/torch thread each (set for the chapters of
+# course-check and the unit tests' two workers; book/execute.py sets its kernels' share itself).
+ONE_THREAD := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 $(COURSE_STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -c requirements.txt -e ".[course]"
+	$(PIP) --upgrade pip
+	$(PIP) -c requirements.txt -e ".[course]"
 	touch $@
 
 # The developer tools on top: book build, tests, browser driver (exact pins in requirements.txt).
 $(STAMP): $(COURSE_STAMP)
-	$(BIN)/pip install --quiet -r requirements.txt
+	$(PIP) -r requirements.txt
 	touch $@
 
 ## course-check: chapters 1 and 2 execute in the student's environment (CI runs it before the tools)
+# Side by side, one thread each (see ONE_THREAD).
 course-check: $(COURSE_STAMP)
-	for chapter in chapters/01_base_excited_mass.ipynb chapters/02_differential_flatness.ipynb; do \
-	    $(BIN)/jupyter nbconvert --to notebook --execute --ExecutePreprocessor.timeout=300 \
-	        --stdout $$chapter > /dev/null || exit 1; \
-	done
+	pids=""; for chapter in chapters/01_base_excited_mass.ipynb chapters/02_differential_flatness.ipynb; do \
+	    $(ONE_THREAD) $(BIN)/jupyter nbconvert --to notebook --execute \
+	        --ExecutePreprocessor.timeout=300 --stdout $$chapter > /dev/null & pids="$$pids $$!"; \
+	done; \
+	for pid in $$pids; do wait $$pid || exit 1; done
 
 # JavaScript the offline book serves (require.js, the ipywidgets manager, MathJax), exactly as
 # pinned in package-lock.json. Never committed: node_modules/ and book/_extra/ are gitignored.
@@ -58,7 +66,7 @@ book: assets $(PACKAGE_STAMP)
 
 ## unit: unit tests, doctests and every notebook under nbval
 unit: $(STAMP)
-	$(BIN)/python -m pytest -n 2 --dist loadfile
+	$(ONE_THREAD) $(BIN)/python -m pytest -n 2 --dist loadfile
 
 ## browser: every page of the built book in headless Chromium, offline (needs /usr/bin/chromium)
 browser: $(STAMP)
