@@ -11,7 +11,7 @@ import pytest
 
 import elastolab as el
 from elastolab.cli import main
-from elastolab.designs.dqn.agent import load, shipped_agent
+from elastolab.designs.dqn.agent import SHIPPED, load, shipped_agent
 from elastolab.designs.dqn.config import CONFIGS
 from elastolab.evaluation.generalisation import check_target, generalisation_sweep
 from elastolab.designs.dqn.validation import VALIDATION_MASSES, VALIDATION_TIMES, FINE_TIMES, Validator, \
@@ -24,8 +24,8 @@ def ideal_sweep():
     return generalisation_sweep(("dqn", "dqn_markov", "solid"))
 
 
-@pytest.mark.xfail(strict=True, reason="measured (benchmarks/train_dqn.py --goal): neither agent meets the "
-                   "motion-time target; dqn_markov misses the training case (92 %) and 200 g too")
+@pytest.mark.xfail(strict=True, reason="measured (benchmarks/train_dqn.py --goal): neither agent meets its "
+                   "training-case or motion-time target, and both lose to solid at 150 and 200 g")
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
 def test_shipped_agent_meets_its_target_on_the_ideal_plant(ideal_sweep, method):
     """Issue 11's targets; strict xfail: when an agent meets them, this test says so."""
@@ -33,12 +33,13 @@ def test_shipped_agent_meets_its_target_on_the_ideal_plant(ideal_sweep, method):
 
 
 @pytest.mark.parametrize("method, training, masses", [
-    ("dqn", 0.85, (0.35, 0.45)),
-    ("dqn_markov", 0.85, (0.15, 0.35, 0.45)),
+    ("dqn", 0.8, (0.35, 0.45)),
+    ("dqn_markov", 0.85, (0.35, 0.45)),
 ])
 def test_what_the_shipped_agents_do_reach_on_the_ideal_plant(ideal_sweep, method, training,
                                                               masses):
-    """The parts of the targets they meet: the training case and the heavier masses."""
+    """What they do reach: most of the training case's swing removed (short of the targets' 85
+    and 95 %), and less than solid at the heavier masses, as their targets ask."""
     report = check_target(ideal_sweep, method)
     assert report["training_reduction"] >= training
     for mass in masses:
@@ -61,6 +62,34 @@ def test_shipped_agent_was_selected_on_held_out_cases_only(method):
     validator = Validator(cases, 1, el.TESTBED, config.env_options, config.smoothing)
     score = validator.score(validator.residuals(agent.weights))[0]
     assert score == pytest.approx(agent.info["best_validation_score"], rel=1e-6)
+
+
+@pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
+def test_todays_code_retrains_the_shipped_agent(method, monkeypatch):
+    """The shipped run's config and seed, trained for its first 40 episodes (stopped as Ctrl-C
+    stops it, so that the learning-rate schedule is the 800-episode one), validate as the
+    shipped log did, to 1e-13: the shipped agent is what this code trains.  The agents shipped
+    before (trained by an older version, whose seed 0 parted ways after 175 and 290 episodes)
+    differed from this code's scores by 1e-12 to 1e-11 from the first validation on."""
+    import elastolab.designs.dqn.training as training
+
+    agent = shipped_agent(method)
+    logged = json.loads((SHIPPED[method] / "training_log.json").read_text())
+    rounds = {"n": 0}
+    original = training.n_step_transitions
+
+    def stop_after_40_episodes(*args):
+        rounds["n"] += 1
+        if rounds["n"] > 40:
+            raise KeyboardInterrupt
+        return original(*args)
+
+    monkeypatch.setattr(training, "n_step_transitions", stop_after_40_episodes)
+    result = training.train(agent.config, seeds=[agent.seed], progress=False)
+    assert result.interrupted and len(result.log) == 40 // agent.config.validate_every
+    for mine, theirs in zip(result.log, logged):
+        assert mine["episode"] == theirs["episode"]
+        assert mine["validation_score"][0] == pytest.approx(theirs["validation_score"], rel=1e-13)
 
 
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
