@@ -11,9 +11,12 @@ NPM_STAMP := node_modules/.installed
 .PHONY: book test unit browser assets course-check clean
 
 # The student's install (README): the package with its `course` extra, pinned by requirements.txt.
-# --no-compile: Python compiles a module when it is first imported; compiling every file that
-# pip installs up front (torch, sympy, ...) took 124 s of a 152 s set-up, against 48 s + 14 s.
+# pip compiles what it installs one file after another (76 s of the 124 s the student's install
+# took); compileall does it on every core (39 s). Compiled here, not at first import: with
+# PYTHONDONTWRITEBYTECODE set, nothing would ever be cached. A file that does not compile on this
+# Python (torch ships helpers for 3.12) is skipped, as pip skips it.
 PIP := $(BIN)/pip install --quiet --no-compile
+COMPILE := $(BIN)/python -m compileall -qq -j 0 $(VENV)/lib || true
 # Two processes side by side on two cores: one numpy/torch thread each (set for the chapters of
 # course-check and the unit tests' two workers; book/execute.py sets its kernels' share itself).
 ONE_THREAD := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
@@ -21,11 +24,13 @@ $(COURSE_STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(PIP) --upgrade pip
 	$(PIP) -c requirements.txt -e ".[course]"
+	$(COMPILE)
 	touch $@
 
 # The developer tools on top: book build, tests, browser driver (exact pins in requirements.txt).
 $(STAMP): $(COURSE_STAMP)
 	$(PIP) -r requirements.txt
+	$(COMPILE)
 	touch $@
 
 ## course-check: chapters 1 and 2 execute in the student's environment (CI runs it before the tools)
