@@ -182,9 +182,12 @@ def test_a_dqn_markov_agent_is_refused_for_method_dqn(tmp_path, capsys):
 
 def test_ctrl_c_saves_the_best_network_so_far_and_exits_130(tmp_path):
     out = tmp_path / "agent"
+    # Ctrl-C as a terminal sends it, also when the tests themselves run where SIGINT is ignored
+    # (a script's background job: Python then installs no KeyboardInterrupt handler)
     process = subprocess.Popen(
         [sys.executable, "-m", "elastolab", "train", "--episodes", "100000", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.time() + 120
     seen = ""
     while time.time() < deadline and "best=" not in seen:  # wait for the first validation
