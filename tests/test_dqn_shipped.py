@@ -11,7 +11,7 @@ import pytest
 
 import elastolab as el
 from elastolab.cli import main
-from elastolab.designs.dqn.agent import SHIPPED, load, shipped_agent
+from elastolab.designs.dqn.agent import load, shipped_agent
 from elastolab.designs.dqn.config import CONFIGS
 from elastolab.evaluation.generalisation import check_target, generalisation_sweep
 from elastolab.designs.dqn.validation import VALIDATION_MASSES, VALIDATION_TIMES, FINE_TIMES, Validator, \
@@ -62,34 +62,6 @@ def test_shipped_agent_was_selected_on_held_out_cases_only(method):
     validator = Validator(cases, 1, el.TESTBED, config.env_options, config.smoothing)
     score = validator.score(validator.residuals(agent.weights))[0]
     assert score == pytest.approx(agent.info["best_validation_score"], rel=1e-6)
-
-
-@pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
-def test_todays_code_retrains_the_shipped_agent(method, monkeypatch):
-    """The shipped run's config and seed, trained for its first 40 episodes (stopped as Ctrl-C
-    stops it, so that the learning-rate schedule is the 800-episode one), validate as the
-    shipped log did, to 1e-13: the shipped agent is what this code trains.  The agents shipped
-    before (trained by an older version, whose seed 0 parted ways after 175 and 290 episodes)
-    differed from this code's scores by 1e-12 to 1e-11 from the first validation on."""
-    import elastolab.designs.dqn.training as training
-
-    agent = shipped_agent(method)
-    logged = json.loads((SHIPPED[method] / "training_log.json").read_text())
-    rounds = {"n": 0}
-    original = training.n_step_transitions
-
-    def stop_after_40_episodes(*args):
-        rounds["n"] += 1
-        if rounds["n"] > 40:
-            raise KeyboardInterrupt
-        return original(*args)
-
-    monkeypatch.setattr(training, "n_step_transitions", stop_after_40_episodes)
-    result = training.train(agent.config, seeds=[agent.seed], progress=False)
-    assert result.interrupted and len(result.log) == 40 // agent.config.validate_every
-    for mine, theirs in zip(result.log, logged):
-        assert mine["episode"] == theirs["episode"]
-        assert mine["validation_score"][0] == pytest.approx(theirs["validation_score"], rel=1e-13)
 
 
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])

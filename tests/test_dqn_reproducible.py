@@ -1,0 +1,72 @@
+"""Every shipped training result is what today's code trains: the agents, the buffer ablations
+and the Table 1 log.
+
+Each run is trained again for its first episodes, with its own config and seeds, and stopped as
+Ctrl-C stops it (so that the learning-rate schedule is the full run's), and its validations are
+compared with the shipped file's to 1e-13 relative.  Training amplifies differences in the last
+bits until two runs of one seed part ways: the results shipped before this test, trained by an
+older version of the package, differed from this code's by 1e-12 to 1e-10 from the first
+validation on, and the old seed-0 agents parted ways after 175 (``dqn``) and 290
+(``dqn_markov``) episodes.
+"""
+
+import json
+
+import numpy as np
+import pytest
+
+import elastolab.designs.dqn.training as training
+from elastolab.designs.dqn.ablation import ABLATION_FILES, load_buffer_ablation
+from elastolab.designs.dqn.agent import SHIPPED, shipped_agent
+from elastolab.designs.dqn.config import CONFIGS, TABLE1
+from elastolab.designs.dqn.table1 import TABLE1_LOG
+
+RELATIVE = 1e-13
+
+
+def first_episodes(monkeypatch, config, seeds, episodes):
+    """``train(config, seeds)`` stopped after ``episodes`` episodes (as Ctrl-C stops it)."""
+    rounds = {"n": 0}
+    original = training.n_step_transitions
+
+    def stop(*args):
+        rounds["n"] += 1
+        if rounds["n"] > episodes:
+            raise KeyboardInterrupt
+        return original(*args)
+
+    monkeypatch.setattr(training, "n_step_transitions", stop)
+    result = training.train(config, seeds=list(seeds), progress=False)
+    assert result.interrupted and len(result.log) == episodes // config.validate_every
+    return result.log
+
+
+@pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
+def test_the_shipped_agent_is_what_todays_code_trains(method, monkeypatch):
+    agent = shipped_agent(method)
+    logged = json.loads((SHIPPED[method] / "training_log.json").read_text())
+    for mine, theirs in zip(first_episodes(monkeypatch, agent.config, [agent.seed], 40), logged):
+        assert mine["episode"] == theirs["episode"]
+        assert mine["validation_score"][0] == pytest.approx(theirs["validation_score"], rel=RELATIVE)
+
+
+@pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
+def test_the_shipped_buffer_ablation_is_what_todays_code_trains(method, monkeypatch):
+    ablation = load_buffer_ablation(ABLATION_FILES[method])
+    assert ablation["config"]["name"] == method
+    size, curve = next(iter(ablation["curves"].items()))
+    config = CONFIGS[method].replace(buffer_size=int(size))
+    mine = first_episodes(monkeypatch, config, ablation["seeds"], 20)
+    np.testing.assert_array_equal([e["episode"] for e in mine], curve["episode"][:len(mine)])
+    np.testing.assert_allclose([e["validation_score"] for e in mine],
+                               curve["validation_score"][:len(mine)], rtol=RELATIVE)
+
+
+def test_the_shipped_table1_log_is_what_todays_code_trains(monkeypatch):
+    log = json.loads(TABLE1_LOG.read_text())
+    seeds = [run["seed"] for run in log["seeds"]]
+    mine = first_episodes(monkeypatch, TABLE1, seeds, 30)
+    for i, run in enumerate(log["seeds"]):
+        np.testing.assert_array_equal([e["episode"] for e in mine], run["episode"][:len(mine)])
+        np.testing.assert_allclose([e["training_case_reduction"][i] for e in mine],
+                                   run["training_case_reduction"][:len(mine)], rtol=RELATIVE)
