@@ -72,8 +72,11 @@ def main(build: Path) -> int:
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         runs = [(path, pool.submit(_execute, path, timeout)) for path in outdated]
         for path, run in runs:
-            notebook, seconds, error = run.result()
             name = path.relative_to(ROOT)
+            try:
+                notebook, seconds, error = run.result()
+            except Exception as crash:  # a kernel that died or did not start, a lost worker
+                notebook, seconds, error = None, 0.0, f"{type(crash).__name__}: {crash}"
             if notebook is None:
                 print(f"book/execute.py: {name} failed after {seconds:.1f} s (the build will "
                       f"run it again and report the error):\n{error}", file=sys.stderr)

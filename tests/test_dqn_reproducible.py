@@ -14,6 +14,7 @@ import json
 
 import numpy as np
 import pytest
+import torch
 
 import elastolab.designs.dqn.training as training
 from elastolab.designs.dqn.ablation import ABLATION_FILES, load_buffer_ablation
@@ -22,18 +23,27 @@ from elastolab.designs.dqn.config import CONFIGS, TABLE1
 from elastolab.designs.dqn.table1 import TABLE1_LOG
 
 RELATIVE = 1e-13
+N_STEP_TRANSITIONS = training.n_step_transitions  # called once an episode; stopped below
+TRAINED_ON = "AVX512"
+"""torch's CPU kernels on the machine that trained the shipped runs: where torch picks others
+(``torch.backends.cpu.get_cpu_capability()``), float32 training rounds differently and no run
+can be repeated to the last bit, so these tests say so and skip."""
+
+pytestmark = pytest.mark.skipif(
+    torch.backends.cpu.get_cpu_capability() != TRAINED_ON,
+    reason=f"torch uses {torch.backends.cpu.get_cpu_capability()} kernels here, the shipped runs "
+           f"were trained with {TRAINED_ON}: not repeatable to the last bit")
 
 
 def first_episodes(monkeypatch, config, seeds, episodes):
     """``train(config, seeds)`` stopped after ``episodes`` episodes (as Ctrl-C stops it)."""
     rounds = {"n": 0}
-    original = training.n_step_transitions
 
     def stop(*args):
         rounds["n"] += 1
         if rounds["n"] > episodes:
             raise KeyboardInterrupt
-        return original(*args)
+        return N_STEP_TRANSITIONS(*args)
 
     monkeypatch.setattr(training, "n_step_transitions", stop)
     result = training.train(config, seeds=list(seeds), progress=False)
@@ -45,7 +55,9 @@ def first_episodes(monkeypatch, config, seeds, episodes):
 def test_the_shipped_agent_is_what_todays_code_trains(method, monkeypatch):
     agent = shipped_agent(method)
     logged = json.loads((SHIPPED[method] / "training_log.json").read_text())
-    for mine, theirs in zip(first_episodes(monkeypatch, agent.config, [agent.seed], 40), logged):
+    mine_log = first_episodes(monkeypatch, agent.config, [agent.seed], 40)
+    assert len(logged) >= len(mine_log)
+    for mine, theirs in zip(mine_log, logged):
         assert mine["episode"] == theirs["episode"]
         assert mine["validation_score"][0] == pytest.approx(theirs["validation_score"], rel=RELATIVE)
 
@@ -53,13 +65,14 @@ def test_the_shipped_agent_is_what_todays_code_trains(method, monkeypatch):
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
 def test_the_shipped_buffer_ablation_is_what_todays_code_trains(method, monkeypatch):
     ablation = load_buffer_ablation(ABLATION_FILES[method])
-    assert ablation["config"]["name"] == method
-    size, curve = next(iter(ablation["curves"].items()))
-    config = CONFIGS[method].replace(buffer_size=int(size))
-    mine = first_episodes(monkeypatch, config, ablation["seeds"], 20)
-    np.testing.assert_array_equal([e["episode"] for e in mine], curve["episode"][:len(mine)])
-    np.testing.assert_allclose([e["validation_score"] for e in mine],
-                               curve["validation_score"][:len(mine)], rtol=RELATIVE)
+    assert ablation["config"]["name"] == method and len(ablation["curves"]) == 2
+    for size, curve in ablation["curves"].items():  # Table 1's buffer and the recipe's
+        config = CONFIGS[method].replace(buffer_size=int(size))
+        mine = first_episodes(monkeypatch, config, ablation["seeds"], 20)
+        assert len(curve["episode"]) >= len(mine)
+        np.testing.assert_array_equal([e["episode"] for e in mine], curve["episode"][:len(mine)])
+        np.testing.assert_allclose([e["validation_score"] for e in mine],
+                                   curve["validation_score"][:len(mine)], rtol=RELATIVE)
 
 
 def test_the_shipped_table1_log_is_what_todays_code_trains(monkeypatch):
@@ -67,6 +80,7 @@ def test_the_shipped_table1_log_is_what_todays_code_trains(monkeypatch):
     seeds = [run["seed"] for run in log["seeds"]]
     mine = first_episodes(monkeypatch, TABLE1, seeds, 30)
     for i, run in enumerate(log["seeds"]):
+        assert len(run["episode"]) >= len(mine)
         np.testing.assert_array_equal([e["episode"] for e in mine], run["episode"][:len(mine)])
         np.testing.assert_allclose([e["training_case_reduction"][i] for e in mine],
                                    run["training_case_reduction"][:len(mine)], rtol=RELATIVE)

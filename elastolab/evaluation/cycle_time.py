@@ -15,8 +15,7 @@ reference over 0.55 m in T = 0.4 s, executed directly by the "solid" method:
 peak TCP acceleration (D / T^2) max|beta''| = 32.2 m/s^2 and peak velocity
 (D / T) beta'(1/2) = 3.38 m/s (:func:`paper_move_limits` computes both).  The
 real robot can likely do more; the limit is the demonstrated envelope, not
-the machine's.  (The shipped Double DQN's profile at 0.4 s peaks 0.5 %
-above it; the robot executed that too.)
+the machine's.
 
 A shaped move arrives later than its reference: the table reports the
 arrival (the cycle's motion time) beside the reference's T.
