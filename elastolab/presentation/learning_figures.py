@@ -121,7 +121,9 @@ def training_log(log, index: int = 0):
     bottom.axhline(1.0, color=style.INK, lw=0.8, ls="--")
     bottom.set_xlabel("training episode")
     bottom.set_ylabel("ratio")
-    bottom.legend(loc="lower left", fontsize=8)
+    low, high = bottom.get_ylim()
+    bottom.set_ylim(low, high * 30)  # a decade and a half of headroom: the legend above the curves
+    bottom.legend(loc="upper right", fontsize=8)
     top.yaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))  # 2, 5, 10, 20, 50: a decade or two
     top.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
     for ax in (top, bottom):
