@@ -155,19 +155,8 @@ def test_delivered_network_is_the_best_on_the_validation_cases():
     assert rescored == pytest.approx(min(scores), rel=1e-9)
 
 
-def test_ctrl_c_returns_the_best_network_so_far(monkeypatch):
-    import elastolab.designs.dqn.training as training
-
-    calls = {"n": 0}
-    original = training.n_step_transitions
-
-    def interrupt_in_episode_four(*args):
-        calls["n"] += 1
-        if calls["n"] == 4:
-            raise KeyboardInterrupt
-        return original(*args)
-
-    monkeypatch.setattr(training, "n_step_transitions", interrupt_in_episode_four)
+def test_ctrl_c_returns_the_best_network_so_far(stop_training_after):
+    stop_training_after(3)  # Ctrl-C in episode four
     result = train(DQN.replace(episodes=50, learning_starts=0, validate_every=1, envs=2),
                    seeds=[0], progress=False)
     assert result.interrupted and len(result.log) == 3

@@ -23,7 +23,6 @@ from elastolab.designs.dqn.config import CONFIGS, TABLE1
 from elastolab.designs.dqn.table1 import TABLE1_LOG
 
 RELATIVE = 1e-13
-N_STEP_TRANSITIONS = training.n_step_transitions  # called once an episode; stopped below
 TRAINED_ON = "AVX512"
 """torch's CPU kernels on the machine that trained the shipped runs: where torch picks others
 (``torch.backends.cpu.get_cpu_capability()``), float32 training rounds differently and no run
@@ -35,27 +34,19 @@ pytestmark = pytest.mark.skipif(
            f"were trained with {TRAINED_ON}: not repeatable to the last bit")
 
 
-def first_episodes(monkeypatch, config, seeds, episodes):
+def first_episodes(stop_training_after, config, seeds, episodes):
     """``train(config, seeds)`` stopped after ``episodes`` episodes (as Ctrl-C stops it)."""
-    rounds = {"n": 0}
-
-    def stop(*args):
-        rounds["n"] += 1
-        if rounds["n"] > episodes:
-            raise KeyboardInterrupt
-        return N_STEP_TRANSITIONS(*args)
-
-    monkeypatch.setattr(training, "n_step_transitions", stop)
+    stop_training_after(episodes)
     result = training.train(config, seeds=list(seeds), progress=False)
     assert result.interrupted and len(result.log) == episodes // config.validate_every
     return result.log
 
 
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
-def test_the_shipped_agent_is_what_todays_code_trains(method, monkeypatch):
+def test_the_shipped_agent_is_what_todays_code_trains(method, stop_training_after):
     agent = shipped_agent(method)
     logged = json.loads((SHIPPED[method] / "training_log.json").read_text())
-    mine_log = first_episodes(monkeypatch, agent.config, [agent.seed], 40)
+    mine_log = first_episodes(stop_training_after, agent.config, [agent.seed], 40)
     assert len(logged) >= len(mine_log)
     for mine, theirs in zip(mine_log, logged):
         assert mine["episode"] == theirs["episode"]
@@ -63,22 +54,22 @@ def test_the_shipped_agent_is_what_todays_code_trains(method, monkeypatch):
 
 
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
-def test_the_shipped_buffer_ablation_is_what_todays_code_trains(method, monkeypatch):
+def test_the_shipped_buffer_ablation_is_what_todays_code_trains(method, stop_training_after):
     ablation = load_buffer_ablation(ABLATION_FILES[method])
     assert ablation["config"]["name"] == method and len(ablation["curves"]) == 2
     for size, curve in ablation["curves"].items():  # Table 1's buffer and the recipe's
         config = CONFIGS[method].replace(buffer_size=int(size))
-        mine = first_episodes(monkeypatch, config, ablation["seeds"], 20)
+        mine = first_episodes(stop_training_after, config, ablation["seeds"], 20)
         assert len(curve["episode"]) >= len(mine)
         np.testing.assert_array_equal([e["episode"] for e in mine], curve["episode"][:len(mine)])
         np.testing.assert_allclose([e["validation_score"] for e in mine],
                                    curve["validation_score"][:len(mine)], rtol=RELATIVE)
 
 
-def test_the_shipped_table1_log_is_what_todays_code_trains(monkeypatch):
+def test_the_shipped_table1_log_is_what_todays_code_trains(stop_training_after):
     log = json.loads(TABLE1_LOG.read_text())
     seeds = [run["seed"] for run in log["seeds"]]
-    mine = first_episodes(monkeypatch, TABLE1, seeds, 30)
+    mine = first_episodes(stop_training_after, TABLE1, seeds, 30)
     for i, run in enumerate(log["seeds"]):
         assert len(run["episode"]) >= len(mine)
         np.testing.assert_array_equal([e["episode"] for e in mine], run["episode"][:len(mine)])
