@@ -75,7 +75,7 @@ unit: $(STAMP)
 
 ## browser: every page of the built book in headless Chromium, offline (needs /usr/bin/chromium)
 browser: $(STAMP)
-	$(BIN)/python -m pytest -n 2 tests_browser
+	$(BIN)/python -m pytest -n 2 --dist worksteal tests_browser
 
 ## test: unit tests -> strict book build -> browser suite
 test: unit book browser

@@ -26,8 +26,10 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 BUILD = Path(os.environ.get("ELASTOLAB_BUILD", ROOT / "_build"))  # the book's _build folder
 SITE = BUILD / "html"
-SCREENSHOTS = BUILD / "screenshots"
+SCREENSHOTS = BUILD / "screenshots"  # written only with ELASTOLAB_SCREENSHOTS=1 (see save_screenshot)
 CHROMIUM = os.environ.get("ELASTOLAB_CHROMIUM", "/usr/bin/chromium")
+AXE = ROOT / "node_modules" / "axe-core" / "axe.min.js"  # from npm ci, not in the site
+AXE_URL = "/_test/axe.min.js"  # where the test server serves AXE
 
 # Folders of the site that hold assets (scripts, fonts, images), not pages.
 ASSET_DIRS = {"_static", "_images", "_sources", "ipywidgets", "mathjax", "meshcat"}
@@ -69,9 +71,12 @@ def pytest_generate_tests(metafunc):
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    """Serves the built site; the site does not change during a run, so the browser may keep
+    """Serves the built site (and axe-core at AXE_URL); the site does not change during a run, so the browser may keep
     what it fetched instead of asking again on every page (each question is a round trip to a
     Python thread)."""
+
+    def translate_path(self, path):
+        return str(AXE) if path.split("?")[0] == AXE_URL else super().translate_path(path)
 
     def end_headers(self):
         self.send_header("Cache-Control", "max-age=3600")
@@ -136,11 +141,25 @@ def pytest_configure(config):
         shutil.rmtree(SCREENSHOTS, ignore_errors=True)
 
 
-@pytest.fixture(scope="session")
-def screenshot_dir():
-    """``_build/screenshots`` (emptied at the start of a run): one PNG per page and view."""
-    (SCREENSHOTS / "phone-dark").mkdir(parents=True, exist_ok=True)
-    return SCREENSHOTS
+def pytest_collection_modifyitems(items):
+    """The chapters first: they take several times as long as the other pages, and two workers
+    finish together only when the long tests do not come last."""
+    items.sort(key=lambda item: "chapters/" not in item.nodeid)
+
+
+def save_screenshot(page, page_path: str, view: str = "") -> None:
+    """With ``ELASTOLAB_SCREENSHOTS=1``, a full-page PNG of the page as it is now, to look at:
+    ``_build/screenshots/[view/]<page>.png``. (Not a check; 2-4 s a chapter in software
+    rendering, so off by default.)"""
+    if os.environ.get("ELASTOLAB_SCREENSHOTS") != "1":
+        return
+    path = SCREENSHOTS / view / (page_path.replace("/", "__").removesuffix(".html") + ".png")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    # Back to the top with nothing focused, or the sticky header and the focused "skip to main
+    # content" link are drawn in the middle of the full-page image.
+    page.evaluate("() => { document.activeElement && document.activeElement.blur(); window.scrollTo(0, 0); }")
+    page.wait_for_function("() => scrollY === 0 && new Promise((done) => requestAnimationFrame(() => done(true)))")
+    page.screenshot(path=str(path), full_page=True)
 
 
 def goto(page, base_url, page_path, timeout=60_000) -> None:

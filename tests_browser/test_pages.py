@@ -1,23 +1,28 @@
 """Every page of the built book, loaded in headless Chromium with no network.
 
-For each page (desktop width, light theme, then phone width, dark theme):
+Each page is loaded once, at desktop width in the light theme, and checked; then the same page
+is turned to phone width (390 px) and the dark theme, as a reader's screen or setting turns it,
+and checked again:
 
 - no JavaScript error (console error or uncaught exception);
 - no request leaves the machine (the browser cannot send them; the test lists them);
 - every image loads (``naturalWidth > 0``); every figure outside a widget has a caption; figure
-  text stays readable as shown (contrast);
+  text stays readable as shown (contrast), in both views;
 - every math element is typeset by the local MathJax, without a TeX error;
 - every ipywidget view is rendered with content (its initial state from the build);
 - every 3D scene is an iframe that loads lazily, with a title and a figure caption; the first one
   of a page, scrolled to, signals drawn frames (``data-frames``, its ready signal), is not blank,
   plays (the animation time advances), and is drawn as its animation says: the robot moves during
   the move, and the camera's close-up of the load has the zoom the scene states;
-- at phone width the 3D scenes stack within the screen;
+- at phone width the page and its display equations fit the screen and the 3D scenes stack;
 - at desktop width axe-core finds no critical or serious violation (every violation found is
   written to ``_build/axe/``; see ``axe.py``);
 - a chapter page weighs at most 1.5 MB: its HTML, its own data and images (scripts and styles
-  served once from the site root not counted);
-- a full-page screenshot is saved under ``_build/screenshots/``.
+  served once from the site root not counted).
+
+With ``ELASTOLAB_SCREENSHOTS=1`` a full-page screenshot of each view is saved under
+``_build/screenshots/`` as well, to look at; a full-page image costs 2-4 s a chapter in
+software rendering, so the checks themselves use only the figures' own pixels.
 """
 
 from __future__ import annotations
@@ -30,7 +35,7 @@ from PIL import Image
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
 from axe import check_axe
-from conftest import PHONE, SCENES, goto, hold_scenes
+from conftest import AXE_URL, PHONE, SCENES, goto, hold_scenes, save_screenshot
 
 # Every wait is on an explicit signal (the load event, MathJax's promise, rendered widgets, a scene's
 # data-frames counter); this only bounds how long a wait may take before it counts as a failure
@@ -43,36 +48,31 @@ ADVANCE_TIMEOUT_MS = 15_000  # a playing scene shows a later animation time with
 MIN_CONTRAST = 3.0
 
 PAGE_BUDGET = 1_500_000  # bytes per chapter page: its HTML, its own data and images
-SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "a11y/", "searchindex.js")
-"""Scripts and styles served once from the site root: not counted in a page's weight."""
+SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "a11y/", "searchindex.js", AXE_URL[1:])
+"""Scripts and styles served once from the site root (and the test's axe-core): not counted in a
+page's weight."""
 
 
-def _screenshot_name(page_path: str) -> str:
-    return page_path.replace("/", "__").removesuffix(".html") + ".png"
-
-
-def _open(context, base_url, page_path, viewport=None, color_scheme="light", sizes=None):
-    """Open a page, collecting JavaScript errors (and into ``sizes`` the bytes of every
+def _open(context, base_url, page_path, sizes):
+    """Open a page at desktop width in the light theme, collecting JavaScript errors (and into ``sizes`` the bytes of every
     response not under :data:`SHARED`), and wait until it is idle."""
     page = context.new_page()
     errors = []
-    if sizes is not None:
-        def record(response):
-            local = response.url.removeprefix(base_url + "/").split("?")[0]
-            if response.ok and not local.startswith(SHARED):
-                try:
-                    sizes[local] = len(response.body())
-                except Exception:  # a response without a body (a redirect)
-                    pass
-        page.on("response", record)
+
+    def record(response):
+        local = response.url.removeprefix(base_url + "/").split("?")[0]
+        if response.ok and not local.startswith(SHARED):
+            try:
+                sizes[local] = len(response.body())
+            except Exception:  # a response without a body (a redirect)
+                pass
+    page.on("response", record)
     # A resource that answers with an HTTP error is logged as a console error ("Failed to load
     # resource: ... 404") with its address as the location: no listener on every response needed.
     page.on("console", lambda m: errors.append(f"console: {m.text} ({m.location.get('url', '')})")
             if m.type == "error" else None)
     page.on("pageerror", lambda e: errors.append(f"exception: {e}"))
-    if viewport:
-        page.set_viewport_size(viewport)
-    page.emulate_media(color_scheme=color_scheme)
+    page.emulate_media(color_scheme="light")
     goto(page, base_url, page_path, LOAD_TIMEOUT_MS)
     return page, errors
 
@@ -150,9 +150,7 @@ _IMAGES = """() => Promise.all([...document.querySelectorAll('img')].map(async (
              needsCaption: figure && !i.closest('.widget-subarea'), caption: c ? c.innerText.trim() : '' };
 })).then((all) => all.filter((x) => x))"""
 
-_BOXES = """() => [...document.querySelectorAll('img')].filter((i) => !!i.closest('article') && i.naturalWidth > 100
-    && i.getBoundingClientRect().width > 0).map((i) => { const r = i.getBoundingClientRect();
-    return { src: i.currentSrc || i.src, box: [r.left + scrollX, r.top + scrollY, r.width, r.height] }; })"""
+_FIGURE = "i => !!i.closest('article') && i.naturalWidth > 100 && i.getBoundingClientRect().width > 0"
 
 
 def _check_images(page) -> list[str]:
@@ -166,19 +164,22 @@ def _check_images(page) -> list[str]:
     return problems
 
 
-def _check_contrast(page, screenshot: bytes) -> list[str]:
-    """Figure text stays readable as shown: each figure cut from the page's full screenshot."""
-    figures = page.evaluate(_BOXES)
-    if not figures:
-        return []
-    shot = Image.open(io.BytesIO(screenshot)).convert("RGB")
+def _check_contrast(page) -> list[str]:
+    """Figure text stays readable as shown: each figure's pixels as the page draws them (its
+    background showing through), scrolled to the middle of the screen, clear of the sticky
+    header."""
     problems = []
-    for figure in figures:
-        x, y, w, h = figure["box"]
-        contrast = _ink_contrast(shot.crop((round(x), round(y), round(x + w), round(y + h))))
+    for image in page.locator("article img").all():
+        box = image.evaluate(f"i => {{ if (!({_FIGURE})(i)) return null; i.scrollIntoView({{block: 'center'}});"
+                             " const r = i.getBoundingClientRect(); return {x: r.left, y: r.top, width: r.width,"
+                             " height: r.height}; }")
+        if box is None:
+            continue
+        shown = page.screenshot(clip=box, animations="disabled", timeout=LOAD_TIMEOUT_MS)
+        contrast = _ink_contrast(Image.open(io.BytesIO(shown)))
         if contrast < MIN_CONTRAST:
             problems.append(f"figure text/axes too faint as shown (contrast {contrast:.1f} < "
-                            f"{MIN_CONTRAST}): {figure['src'][:80]}")
+                            f"{MIN_CONTRAST}): {image.evaluate('i => i.currentSrc || i.src')[:80]}")
     return problems
 
 
@@ -308,14 +309,6 @@ def _check_phone_fit(page) -> list[str]:
     return problems + [f"display equation clipped: {text!r}" for text in page.evaluate(_CLIPPED)]
 
 
-def _save_screenshot(page, path) -> bytes:
-    # Back to the top with nothing focused, or the sticky header and the focused "skip to main
-    # content" link are drawn in the middle of the full-page image.
-    page.evaluate("() => { document.activeElement && document.activeElement.blur(); window.scrollTo(0, 0); }")
-    page.wait_for_function("() => scrollY === 0 && new Promise((done) => requestAnimationFrame(() => done(true)))")
-    return page.screenshot(path=str(path), full_page=True)
-
-
 def _offline(context, before: int) -> list[str]:
     return [f"request left the machine: {url}" for url in context.offline_requests[before:]]
 
@@ -329,36 +322,37 @@ def _check_weight(page_path, sizes) -> list[str]:
     return []
 
 
-def test_page(browser_context, base_url, screenshot_dir, page_path):
-    """Desktop width, light theme: every check, the page's weight, axe-core, and a full-page
-    screenshot."""
+def _desktop_checks(page, base_url, page_path, sizes) -> list[str]:
+    problems = _check_3d_views(page)  # first: then it pauses the one scene it loaded
+    problems += _wait_for_math(page) + _check_widgets(page) + _check_images(page)
+    problems += _check_contrast(page)
+    problems += _check_weight(page_path, sizes)  # every image has loaded (_check_images)
+    return problems + check_axe(page, page_path, base_url)
+
+
+def _phone_dark_checks(page) -> list[str]:
+    page.set_viewport_size(PHONE)
+    page.emulate_media(color_scheme="dark")
+    try:  # the theme follows the reader's setting (its "auto" mode), on its next frame
+        page.wait_for_function("() => document.documentElement.dataset.theme === 'dark'", timeout=5_000)
+    except PlaywrightTimeout:
+        theme = page.evaluate("() => document.documentElement.dataset.theme")
+        return [f"dark theme not applied (data-theme={theme!r})"]
+    hold_scenes(page)
+    problems = _check_3d_layout(page) + _check_images(page) + _check_phone_fit(page)
+    return problems + _check_contrast(page)
+
+
+def test_page(browser_context, base_url, page_path):
+    """Desktop width, light theme: every check, the page's weight and axe-core; then phone width
+    (390 px), dark theme: the page fits the screen and its figures stay readable."""
     before, sizes = len(browser_context.offline_requests), {}
     page, errors = _open(browser_context, base_url, page_path, sizes=sizes)
     try:
-        problems = _check_3d_views(page)  # first: then it pauses the one scene it loaded
-        problems += _wait_for_math(page) + _check_widgets(page) + _check_images(page)
-        problems += _check_contrast(page, _save_screenshot(page, screenshot_dir / _screenshot_name(page_path)))
-        problems += _check_weight(page_path, sizes)  # every image has loaded (_check_images)
-        problems += check_axe(page, page_path)
-        problems += errors + _offline(browser_context, before)
-    finally:
-        page.close()
-    assert not problems, f"{page_path}:\n  " + "\n  ".join(problems)
-
-
-def test_page_phone_dark(browser_context, base_url, screenshot_dir, page_path):
-    """Phone width (390 px), dark theme: the page works, fits the screen, and its figures stay
-    readable."""
-    before = len(browser_context.offline_requests)
-    page, errors = _open(browser_context, base_url, page_path, viewport=PHONE, color_scheme="dark")
-    try:
-        theme = page.evaluate("() => document.documentElement.dataset.theme")
-        problems = [] if theme == "dark" else [f"dark theme not applied (data-theme={theme!r})"]
-        hold_scenes(page)
-        problems += _check_3d_layout(page)
-        problems += _wait_for_math(page) + _check_widgets(page) + _check_images(page)
-        problems += _check_phone_fit(page)
-        problems += _check_contrast(page, _save_screenshot(page, screenshot_dir / "phone-dark" / _screenshot_name(page_path)))
+        problems = _desktop_checks(page, base_url, page_path, sizes)
+        save_screenshot(page, page_path)
+        problems += [f"at {PHONE['width']} px, dark: {problem}" for problem in _phone_dark_checks(page)]
+        save_screenshot(page, page_path, "phone-dark")
         problems += errors + _offline(browser_context, before)
     finally:
         page.close()
