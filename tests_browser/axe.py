@@ -1,10 +1,10 @@
 """axe-core in a loaded page: no critical or serious violation.
 
 axe-core is the npm package pinned in package.json (``npm ci`` puts it in node_modules/). The site
-does not hold it; the test server serves it at ``conftest.AXE_URL``, so that Chromium compiles it once
-and keeps the compiled code for the next page.  :func:`check_axe` runs it on a page that has settled (math typeset, widgets
-and explorers drawn) and writes every violation found, of any impact, to
-``_build/axe/<page>.json``.
+does not hold it; the test server serves it at ``conftest.AXE_URL``, so that Chromium compiles it
+once and keeps the compiled code for the next page. :func:`check_axe` runs it on a page that has
+settled (math typeset, widgets and explorers drawn) and writes every violation found, of any
+impact, to ``_build/axe/<page>.json``.
 """
 
 from __future__ import annotations

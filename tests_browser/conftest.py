@@ -71,9 +71,9 @@ def pytest_generate_tests(metafunc):
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    """Serves the built site (and axe-core at AXE_URL); the site does not change during a run, so the browser may keep
-    what it fetched instead of asking again on every page (each question is a round trip to a
-    Python thread)."""
+    """Serves the built site (and axe-core at AXE_URL); the site does not change during a run,
+    so the browser may keep what it fetched instead of asking again on every page (each question
+    is a round trip to a Python thread)."""
 
     def translate_path(self, path):
         return str(AXE) if path.split("?")[0] == AXE_URL else super().translate_path(path)

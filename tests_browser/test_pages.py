@@ -48,14 +48,15 @@ ADVANCE_TIMEOUT_MS = 15_000  # a playing scene shows a later animation time with
 MIN_CONTRAST = 3.0
 
 PAGE_BUDGET = 1_500_000  # bytes per chapter page: its HTML, its own data and images
-SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "a11y/", "searchindex.js", AXE_URL[1:])
+SHARED = ("_static/", "ipywidgets/", "mathjax/", "meshcat/", "explorer/", "a11y/", "searchindex.js",
+          AXE_URL[1:])
 """Scripts and styles served once from the site root (and the test's axe-core): not counted in a
 page's weight."""
 
 
 def _open(context, base_url, page_path, sizes):
-    """Open a page at desktop width in the light theme, collecting JavaScript errors (and into ``sizes`` the bytes of every
-    response not under :data:`SHARED`), and wait until it is idle."""
+    """Open a page at desktop width in the light theme, collecting JavaScript errors (and into
+    ``sizes`` the bytes of every response not under :data:`SHARED`), and wait until it is idle."""
     page = context.new_page()
     errors = []
 
