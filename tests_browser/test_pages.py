@@ -18,7 +18,10 @@ and checked again:
 - at desktop width axe-core finds no critical or serious violation (every violation found is
   written to ``_build/axe/``; see ``axe.py``);
 - a chapter page weighs at most 1.5 MB: its HTML, its own data and images (scripts and styles
-  served once from the site root not counted).
+  served once from the site root not counted);
+- on a page with an explorer, after axe-core: every slider moves its readout, its text and its
+  figure, chapter 2's case shows what the chapter says, and at phone width the explorers fit
+  (``explorers.py``).
 
 With ``ELASTOLAB_SCREENSHOTS=1`` a full-page screenshot of each view is saved under
 ``_build/screenshots/`` as well, to look at; a full-page image costs 2-4 s a chapter in
@@ -29,11 +32,13 @@ from __future__ import annotations
 
 import base64
 import io
+import statistics
 
 import numpy as np
 from PIL import Image
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
 
+import explorers
 from axe import check_axe
 from conftest import AXE_URL, PHONE, SCENES, goto, hold_scenes, save_screenshot
 
@@ -340,7 +345,8 @@ def _phone_dark_checks(page) -> list[str]:
         theme = page.evaluate("() => document.documentElement.dataset.theme")
         return [f"dark theme not applied (data-theme={theme!r})"]
     hold_scenes(page)
-    problems = _check_3d_layout(page) + _check_images(page) + _check_phone_fit(page)
+    problems = explorers.check_phone_fit(page)  # first: it waits for Plotly to redraw to the width
+    problems += _check_3d_layout(page) + _check_images(page) + _check_phone_fit(page)
     return problems + _check_contrast(page)
 
 
@@ -352,12 +358,23 @@ def test_page(browser_context, base_url, page_path):
     try:
         problems = _desktop_checks(page, base_url, page_path, sizes)
         save_screenshot(page, page_path)
-        problems += [f"at {PHONE['width']} px, dark: {problem}" for problem in _phone_dark_checks(page)]
+        if page.locator(explorers.EXPLORER).count():
+            redraws = explorers.check_sliders(page, page_path)
+            print(f"\n{page_path}: {len(redraws)} slider changes, redraw median "
+                  f"{statistics.median(redraws):.1f} ms, max {max(redraws):.1f} ms (Chromium, this machine)")
+        problems += [f"at {PHONE['width']} px, dark: {problem}"
+                     for problem in _phone_dark_checks(page)]
         save_screenshot(page, page_path, "phone-dark")
         problems += errors + _offline(browser_context, before)
     finally:
         page.close()
     assert not problems, f"{page_path}:\n  " + "\n  ".join(problems)
+
+
+def test_the_book_has_explorers():
+    # chapter 1 (mass, motion time, stiffness, damping) and chapter 2 (and the design mass)
+    assert {"chapters/01_base_excited_mass.html", "chapters/02_differential_flatness.html"} <= set(
+        explorers.explorer_pages())
 
 
 def test_request_to_another_host_is_blocked(browser_context, base_url):
