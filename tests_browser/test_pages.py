@@ -351,8 +351,9 @@ def _phone_dark_checks(page) -> list[str]:
 
 
 def test_page(browser_context, base_url, page_path):
-    """Desktop width, light theme: every check, the page's weight and axe-core; then phone width
-    (390 px), dark theme: the page fits the screen and its figures stay readable."""
+    """Desktop width, light theme: every check, the page's weight, axe-core, and the explorers'
+    sliders; then phone width (390 px), dark theme: the page and its explorers fit the screen and
+    its figures stay readable."""
     before, sizes = len(browser_context.offline_requests), {}
     page, errors = _open(browser_context, base_url, page_path, sizes=sizes)
     try:
