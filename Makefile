@@ -11,26 +11,29 @@ NPM_STAMP := node_modules/.installed
 .PHONY: book test unit browser assets course-check clean
 
 # The student's install (README): the package with its `course` extra, pinned by requirements.txt.
-# pip compiles what it installs one file after another (76 s of the 124 s the student's install
-# took); compileall does it on every core (39 s). Compiled here, not at first import: with
-# PYTHONDONTWRITEBYTECODE set, nothing would ever be cached. A file that does not compile on this
-# Python (torch ships helpers for 3.12) is skipped, as pip skips it.
+# The venv is made without pip and pip is put in by the system's pip (3 s; `venv`'s own ensurepip
+# compiles every file of pip and takes 9-11 s); ensurepip stays the fallback.
+# pip does not compile what it installs (--no-compile): it would compile every file, one after
+# another (76 s of the 124 s the student's install took), and `compileall` of the whole venv still
+# took 57 s + 19 s on both cores. Python compiles a module when it is first imported and caches the
+# bytecode, so only what is used is compiled, once. Some machines set PYTHONDONTWRITEBYTECODE=1
+# (this one does): then nothing would be cached and every process would compile again, so the
+# recipes here run without it. It only affects the .pyc files of .venv and of this clone.
+unexport PYTHONDONTWRITEBYTECODE
 PIP := $(BIN)/pip install --quiet --no-compile
-COMPILE := $(BIN)/python -m compileall -qq -j 0 $(VENV)/lib || true
 # Two processes side by side on two cores: one numpy/torch thread each (set for the chapters of
 # course-check and the unit tests' two workers; book/execute.py sets its kernels' share itself).
 ONE_THREAD := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 $(COURSE_STAMP): requirements.txt pyproject.toml
-	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(PIP) --upgrade pip
+	test -x $(BIN)/python || $(PYTHON) -m venv --without-pip $(VENV)
+	test -x $(BIN)/pip || $(PYTHON) -m pip --python $(BIN)/python install --quiet --no-compile \
+	    --upgrade pip || { $(BIN)/python -m ensurepip && $(PIP) --upgrade pip; }
 	$(PIP) -c requirements.txt -e ".[course]"
-	$(COMPILE)
 	touch $@
 
 # The developer tools on top: book build, tests, browser driver (exact pins in requirements.txt).
 $(STAMP): $(COURSE_STAMP)
 	$(PIP) -r requirements.txt
-	$(COMPILE)
 	touch $@
 
 ## course-check: chapters 1 and 2 execute in the student's environment (CI runs it before the tools)
