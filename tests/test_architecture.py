@@ -107,11 +107,21 @@ def test_the_graph_sees_relative_imports():
     assert "elastolab.designs.registry" in GRAPH["elastolab.evaluation.experiments"]
 
 
-@pytest.mark.parametrize("optional", ["torch", "ipywidgets", "meshcat", "matplotlib", "tqdm"])
-def test_import_elastolab_loads_no_optional_extra(optional):
-    code = f"import sys, elastolab; print({optional!r} in sys.modules)"
+OPTIONAL = ["torch", "ipywidgets", "meshcat", "matplotlib", "tqdm"]
+
+
+@pytest.fixture(scope="module")
+def loaded_by_import_elastolab():
+    """The top-level modules a fresh interpreter holds after ``import elastolab`` (one start-up)."""
+    code = "import sys, elastolab; print(' '.join(sorted({m.split('.')[0] for m in sys.modules})))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "False"
+    return set(out.stdout.split())
+
+
+@pytest.mark.parametrize("optional", OPTIONAL)
+def test_import_elastolab_loads_no_optional_extra(optional, loaded_by_import_elastolab):
+    assert "elastolab" in loaded_by_import_elastolab
+    assert optional not in loaded_by_import_elastolab
 
 
 def test_the_chapters_import_no_private_module():

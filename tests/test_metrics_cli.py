@@ -56,6 +56,7 @@ def test_unknown_method():
 
 
 def run_cli(*args):
+    """``python -m elastolab`` in a fresh interpreter: the entry point itself (one test)."""
     return subprocess.run([sys.executable, "-m", "elastolab", *args], capture_output=True, text=True)
 
 
@@ -71,8 +72,28 @@ def test_cli_json_mass_mismatch():
     assert result["design_load"]["mass"] == 0.281 and result["plant"]["mass"] == 0.098
 
 
-def test_cli_design_values_default_to_the_plant():
-    result = json.loads(run_cli("residual", "--method", "fbc_damping", "--mass", "0.098", "--json").stdout)
+def cli_output(capsys, *args):
+    """stdout of the command line run in this process (no interpreter start-up)."""
+    from elastolab.cli import main
+
+    assert main(list(args)) == 0
+    return capsys.readouterr().out
+
+
+def run_in_process(capsys, *args):
+    """(exit code, stderr) of the command line run in this process (no interpreter start-up)."""
+    from elastolab.cli import main
+
+    try:
+        code = main(list(args))
+    except SystemExit as stop:  # argparse's errors
+        code = stop.code
+    return code, capsys.readouterr().err
+
+
+def test_cli_design_values_default_to_the_plant(capsys):
+    result = json.loads(cli_output(capsys, "residual", "--method", "fbc_damping", "--mass", "0.098",
+                                   "--json"))
     assert result["design_load"] == result["plant"]
     assert result["residual_acceleration"] <= result["floor"] < 1e-7  # exact: round-off only
     assert result["below_floor"] and result["reduction"] is None
@@ -92,10 +113,10 @@ def test_cli_design_values_default_to_the_plant():
         (["--mass", "heavy"], "mass"),
     ],
 )
-def test_cli_bad_input_exits_2_with_one_line(args, name):
-    out = run_cli("residual", *args)
-    assert out.returncode == 2
-    lines = out.stderr.strip().splitlines()
+def test_cli_bad_input_exits_2_with_one_line(capsys, args, name):
+    code, stderr = run_in_process(capsys, "residual", *args)
+    assert code == 2
+    lines = stderr.strip().splitlines()
     assert len(lines) == 1 and name in lines[0]
 
 
@@ -142,14 +163,6 @@ def test_floor_is_tiny_against_the_paper_numbers():
     assert el.residual_floor(u, el.TESTBED) < 1e-6 * el.residual_acceleration(u, el.TESTBED)
     floors = el.residual_floor([ref, u], el.TESTBED)
     assert floors.shape == (2,) and floors[0] == el.residual_floor(ref, el.TESTBED)
-
-
-def cli_output(capsys, *args):
-    """stdout of the command line run in this process (no interpreter start-up)."""
-    from elastolab.cli import main
-
-    assert main(list(args)) == 0
-    return capsys.readouterr().out
 
 
 def test_cli_reports_the_floor_instead_of_noise(capsys):
