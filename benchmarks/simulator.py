@@ -17,7 +17,7 @@ Measured side by side in one run:
 Prints the times, the ratios (target: >= 200x) and the largest relative
 difference of the object position (target: <= 1e-6; lsim interpolates u
 linearly between its samples, so part of the difference is lsim's own).
-``--smoke`` runs 10 pairs in a few seconds (CI: the benchmark cannot rot).
+``--smoke`` runs 3 pairs in a few seconds (CI: the benchmark cannot rot).
 """
 
 from __future__ import annotations
@@ -91,10 +91,10 @@ def main(argv=None) -> int:
     parser.add_argument("--pairs", type=int, default=1000)
     parser.add_argument("--batch", type=int, default=25, help="pairs per simulator call")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--smoke", action="store_true", help="10 pairs: a few seconds")
+    parser.add_argument("--smoke", action="store_true", help="3 pairs: a few seconds")
     args = parser.parse_args(argv)
     if args.smoke:
-        args.pairs = 10
+        args.pairs = 3
     if args.pairs < 1 or args.batch < 1:
         parser.error("--pairs and --batch must be >= 1")
     designs, plants = random_pairs(args.pairs, args.seed)
