@@ -267,7 +267,7 @@ def threads(smoke):
     from elastolab.designs.dqn.network import QNetwork
     from elastolab.designs.dqn.training import td_loss
 
-    n = 200 if smoke else 3000
+    n, warm_up = (20, 10) if smoke else (3000, 100)
     print("\none Double DQN gradient step (batch 128, 2-48-101), fused Adam")
     for count in (1, 5):
         for t in (1, 2):
@@ -277,8 +277,8 @@ def threads(smoke):
             batch = (torch.randn(count, 128, 2), torch.randint(0, 101, (count, 128)),
                      torch.randn(count, 128), torch.randn(count, 128, 2),
                      torch.full((count, 128), 0.5))
-            for i in range(n + 100):
-                if i == 100:
+            for i in range(n + warm_up):
+                if i == warm_up:
                     began = time.perf_counter()
                 loss = td_loss(online, target, batch)
                 optimizer.zero_grad(set_to_none=True)
