@@ -21,8 +21,8 @@ NPM_STAMP := node_modules/.installed
 # recipes here run without it. It only affects the .pyc files of .venv and of this clone.
 unexport PYTHONDONTWRITEBYTECODE
 PIP := $(BIN)/pip install --quiet --no-compile
-# Two processes side by side on two cores: one numpy/torch thread each (set for the chapters of
-# course-check and the unit tests' two workers; book/execute.py sets its kernels' share itself).
+# Two processes side by side on two cores: one numpy/torch thread each (set for the unit tests'
+# two workers; book/execute.py sets its kernels' share itself).
 ONE_THREAD := OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 $(COURSE_STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv --without-pip $(VENV)
@@ -35,15 +35,6 @@ $(COURSE_STAMP): requirements.txt pyproject.toml
 $(STAMP): $(COURSE_STAMP)
 	$(PIP) -r requirements.txt
 	touch $@
-
-## course-check: chapters 1 and 2 execute in the student's environment (CI runs it before the tools)
-# Side by side, one thread each (see ONE_THREAD).
-course-check: $(COURSE_STAMP)
-	pids=""; for chapter in chapters/01_base_excited_mass.ipynb chapters/02_differential_flatness.ipynb; do \
-	    $(ONE_THREAD) $(BIN)/jupyter nbconvert --to notebook --execute \
-	        --ExecutePreprocessor.timeout=300 --stdout $$chapter > /dev/null & pids="$$pids $$!"; \
-	done; \
-	for pid in $$pids; do wait $$pid || exit 1; done
 
 # JavaScript the offline book serves (require.js, the ipywidgets manager, MathJax), exactly as
 # pinned in package-lock.json. Never committed: node_modules/ and book/_extra/ are gitignored.
@@ -64,6 +55,15 @@ $(PACKAGE_STAMP): $(PACKAGE_FILES)
 	rm -rf _build/.jupyter_cache _build/.doctrees
 	mkdir -p _build
 	touch $@
+
+## course-check: every chapter executes in the student's environment (CI runs it before the tools)
+# As the book runs them (book/execute.py: static explorers, one chapter per core) and into the
+# build's notebook cache, which `make book` then finds filled: each chapter runs once for both.
+# Then the live explorer panel that Jupyter shows (ipywidgets, a Plotly FigureWidget) is built.
+course-check: $(COURSE_STAMP) $(PACKAGE_STAMP)
+	ELASTOLAB_STATIC_BOOK=1 $(BIN)/python book/execute.py --strict _build
+	$(ONE_THREAD) $(BIN)/python -c "from elastolab.presentation.widgets import explorer; \
+	    explorer(design_mismatch=True).widget; print('course-check: the live explorer panel builds')"
 
 ## book: build the course book strictly into _build/html (notebooks executed, cached)
 # ELASTOLAB_STATIC_BOOK=1: the explorers show only their static version (no live widget state).

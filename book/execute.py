@@ -12,7 +12,10 @@ error as it always does.
 
 Usage (``make book`` runs it)::
 
-    python book/execute.py [BUILD_FOLDER]     # default _build; the cache is BUILD_FOLDER/.jupyter_cache
+    python book/execute.py [--strict] [BUILD_FOLDER]   # default _build; cache: BUILD_FOLDER/.jupyter_cache
+
+``--strict`` (``make course-check``): exit with code 1 if a chapter fails, so that every chapter
+must run in the student's install, before the build or any tool is there.
 """
 
 from __future__ import annotations
@@ -51,7 +54,7 @@ def _execute(path: Path, timeout: int):
     return notebook, result.time, None
 
 
-def main(build: Path) -> int:
+def main(build: Path, strict: bool = False) -> int:
     config = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
     timeout = int(config["execute"]["timeout"])
     cache = get_cache(str((build / ".jupyter_cache").resolve()))
@@ -68,7 +71,7 @@ def main(build: Path) -> int:
     threads = str(max(1, (os.cpu_count() or 1) // workers))
     for name in THREAD_VARIABLES:  # inherited by the pool's kernels
         os.environ.setdefault(name, threads)
-    start = time.perf_counter()
+    start, failed = time.perf_counter(), []
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         runs = [(path, pool.submit(_execute, path, timeout)) for path in outdated]
         for path, run in runs:
@@ -78,8 +81,10 @@ def main(build: Path) -> int:
             except Exception as crash:  # a kernel that died or did not start, a lost worker
                 notebook, seconds, error = None, 0.0, f"{type(crash).__name__}: {crash}"
             if notebook is None:
-                print(f"book/execute.py: {name} failed after {seconds:.1f} s (the build will "
-                      f"run it again and report the error):\n{error}", file=sys.stderr)
+                then = "" if strict else " (the build will run it again and report the error)"
+                print(f"book/execute.py: {name} failed after {seconds:.1f} s{then}:\n{error}",
+                      file=sys.stderr)
+                failed.append(name)
                 continue
             record = cache.add_nb_to_project(str(path))
             cache.cache_notebook_bundle(CacheBundleIn(notebook, record.uri,
@@ -88,8 +93,11 @@ def main(build: Path) -> int:
             print(f"book/execute.py: executed {name} in {seconds:.1f} s")
     print(f"book/execute.py: {len(outdated)} chapters on {workers} processes in "
           f"{time.perf_counter() - start:.1f} s")
-    return 0
+    return 1 if strict and failed else 0
 
 
 if __name__ == "__main__":
-    sys.exit(main(Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "_build"))
+    arguments = sys.argv[1:]
+    strict = "--strict" in arguments
+    folders = [a for a in arguments if a != "--strict"]
+    sys.exit(main(Path(folders[0]) if folders else ROOT / "_build", strict))

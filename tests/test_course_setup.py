@@ -1,7 +1,7 @@
 """A student's path: the `course` extra brings what the chapters import, the repository address is
 written once, and every notebook can install itself on Colab.
 
-That chapters 1 and 2 really execute in a fresh ``pip install -e ".[course]"`` environment is
+That every chapter really executes in a fresh ``pip install -e ".[course]"`` environment is
 shown by ``make course-check``, which CI (``.ci/run``) runs in its fresh venv after the student's
 install and before the developer tools are added (see the README).
 """
