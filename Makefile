@@ -18,7 +18,8 @@ NPM_STAMP := node_modules/.installed
 # took 57 s + 19 s on both cores. Python compiles a module when it is first imported and caches the
 # bytecode, so only what is used is compiled, once. Some machines set PYTHONDONTWRITEBYTECODE=1
 # (this one does): then nothing would be cached and every process would compile again, so the
-# recipes here run without it. It only affects the .pyc files of .venv and of this clone.
+# recipes here run without it: bytecode then lands in the __pycache__ folders next to the code
+# that is imported (in .venv and this clone; also the system pip's, where that folder is writable).
 unexport PYTHONDONTWRITEBYTECODE
 PIP := $(BIN)/pip install --quiet --no-compile
 # Two processes side by side on two cores: one numpy/torch thread each (set for the unit tests'
@@ -59,11 +60,14 @@ $(PACKAGE_STAMP): $(PACKAGE_FILES)
 ## course-check: every chapter executes in the student's environment (CI runs it before the tools)
 # As the book runs them (book/execute.py: static explorers, one chapter per core) and into the
 # build's notebook cache, which `make book` then finds filled: each chapter runs once for both.
-# Then the live explorer panel that Jupyter shows (ipywidgets, a Plotly FigureWidget) is built.
+# --strict runs every chapter even if cached. Then the live explorer panels that Jupyter shows
+# (ipywidgets, a Plotly FigureWidget) are built: every method with the design mass, and
+# chapter 1's stiffness and damping sliders.
 course-check: $(COURSE_STAMP) $(PACKAGE_STAMP)
 	ELASTOLAB_STATIC_BOOK=1 $(BIN)/python book/execute.py --strict _build
 	$(ONE_THREAD) $(BIN)/python -c "from elastolab.presentation.widgets import explorer; \
-	    explorer(design_mismatch=True).widget; print('course-check: the live explorer panel builds')"
+	    explorer(design_mismatch=True).widget; explorer(methods=('solid',), stiffness_damping=True).widget; \
+	    print('course-check: the live explorer panels build')"
 
 ## book: build the course book strictly into _build/html (notebooks executed, cached)
 # ELASTOLAB_STATIC_BOOK=1: the explorers show only their static version (no live widget state).

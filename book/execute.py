@@ -14,12 +14,14 @@ Usage (``make book`` runs it)::
 
     python book/execute.py [--strict] [BUILD_FOLDER]   # default _build; cache: BUILD_FOLDER/.jupyter_cache
 
-``--strict`` (``make course-check``): exit with code 1 if a chapter fails, so that every chapter
-must run in the student's install, before the build or any tool is there.
+``--strict`` (``make course-check``): run every chapter, cached or not, and exit with code 1 if
+one fails, so that every chapter must run in the student's install, before the build or any tool
+is there.
 """
 
 from __future__ import annotations
 
+import argparse
 import multiprocessing
 import os
 import sys
@@ -64,6 +66,9 @@ def main(build: Path, strict: bool = False) -> int:
             cache.match_cache_notebook(nbformat.read(path, as_version=4))
         except KeyError:
             outdated.append(path)
+        else:
+            if strict:  # a check: what an earlier run cached proves nothing about this install
+                outdated.append(path)
     if not outdated:
         print("book/execute.py: every chapter is cached")
         return 0
@@ -97,7 +102,10 @@ def main(build: Path, strict: bool = False) -> int:
 
 
 if __name__ == "__main__":
-    arguments = sys.argv[1:]
-    strict = "--strict" in arguments
-    folders = [a for a in arguments if a != "--strict"]
-    sys.exit(main(Path(folders[0]) if folders else ROOT / "_build", strict))
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("build", nargs="?", type=Path, default=ROOT / "_build",
+                        help="build folder; the cache is BUILD/.jupyter_cache (default: _build)")
+    parser.add_argument("--strict", action="store_true",
+                        help="run every chapter, cached or not; exit 1 if one fails")
+    arguments = parser.parse_args()
+    sys.exit(main(arguments.build, arguments.strict))

@@ -113,11 +113,20 @@ def test_cli_design_values_default_to_the_plant(capsys):
         (["--mass", "heavy"], "mass"),
     ],
 )
+@pytest.mark.filterwarnings("error")  # in process a warning would be captured, not printed: fail on it
 def test_cli_bad_input_exits_2_with_one_line(capsys, args, name):
     code, stderr = run_in_process(capsys, "residual", *args)
     assert code == 2
     lines = stderr.strip().splitlines()
     assert len(lines) == 1 and name in lines[0]
+
+
+def test_cli_entry_point_reports_bad_input_in_one_line():
+    """The same through ``python -m elastolab``: nothing else reaches stderr (warnings, logs)."""
+    out = run_cli("residual", "--mass", "heavy")
+    assert out.returncode == 2
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and "mass" in lines[0]
 
 
 @settings(max_examples=20)
