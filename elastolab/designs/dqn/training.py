@@ -126,7 +126,12 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
         :data:`~elastolab.designs.dqn.config.DQN`, ``DQN_MARKOV``, ``TABLE1`` or a
         variant (``config.replace(...)``).
     seeds : sequence of int
-        One independent run per seed; run i depends on seeds[i] only.
+        One independent run per seed: run i draws from seeds[i] only, and no
+        data passes between runs.  Not bit for bit, though: the batched products
+        round a network beside others differently from the same network alone,
+        and over a whole run the two part ways into different agents.  The
+        shipped agents and ``benchmarks/train_dqn.py --goal`` train each seed
+        alone.
     progress : bool
         Show a tqdm progress bar on stderr.
     load : ElasticLoad
