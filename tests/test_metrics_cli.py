@@ -72,23 +72,24 @@ def test_cli_json_mass_mismatch():
     assert result["design_load"]["mass"] == 0.281 and result["plant"]["mass"] == 0.098
 
 
-def cli_output(capsys, *args):
-    """stdout of the command line run in this process (no interpreter start-up)."""
-    from elastolab.cli import main
-
-    assert main(list(args)) == 0
-    return capsys.readouterr().out
-
-
 def run_in_process(capsys, *args):
-    """(exit code, stderr) of the command line run in this process (no interpreter start-up)."""
+    """(exit code, stdout, stderr) of the command line run in this process (no interpreter
+    start-up)."""
     from elastolab.cli import main
 
     try:
         code = main(list(args))
     except SystemExit as stop:  # argparse's errors
         code = stop.code
-    return code, capsys.readouterr().err
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def cli_output(capsys, *args):
+    """stdout of a command line that succeeds, run in this process."""
+    code, out, err = run_in_process(capsys, *args)
+    assert code == 0, err
+    return out
 
 
 def test_cli_design_values_default_to_the_plant(capsys):
@@ -115,7 +116,7 @@ def test_cli_design_values_default_to_the_plant(capsys):
 )
 @pytest.mark.filterwarnings("error")  # in process a warning would be captured, not printed: fail on it
 def test_cli_bad_input_exits_2_with_one_line(capsys, args, name):
-    code, stderr = run_in_process(capsys, "residual", *args)
+    code, _, stderr = run_in_process(capsys, "residual", *args)
     assert code == 2
     lines = stderr.strip().splitlines()
     assert len(lines) == 1 and name in lines[0]

@@ -6,8 +6,9 @@ Q-values with stacked parameters, evaluated by batched matrix products
 optimiser without influencing each other (the loss is a sum over networks).
 Each network is initialised from its own seed as :class:`torch.nn.Linear`
 would be (uniform in +-1/sqrt(fan_in)), so a seed's start does not depend on
-the seeds beside it (its later steps do, in their last bits: see ``train``).  :func:`elastolab.designs.dqn.policy.q_values` is the same
-forward pass in numpy, for deployment.
+the seeds beside it (its later steps do, in their last bits: see ``train``).
+:func:`elastolab.designs.dqn.policy.q_values` is the same forward pass in
+numpy, for deployment.
 """
 
 from __future__ import annotations
