@@ -12,11 +12,12 @@ error as it always does.
 
 Usage (``make book`` runs it)::
 
-    python book/execute.py [--strict] [BUILD_FOLDER]   # default _build; cache: BUILD_FOLDER/.jupyter_cache
+    python book/execute.py [--strict] [--source BOOK] [BUILD_FOLDER]   # default _build; cache: BUILD_FOLDER/.jupyter_cache
 
 ``--strict`` (``make course-check``): run every chapter, cached or not, and exit with code 1 if
 one fails, so that every chapter must run in the student's install, before the build or any tool
-is there.
+is there.  ``--source`` names another book's folder (its ``_config.yml`` and ``_toc.yml``; default:
+this repository), as ``benchmarks/book_build.py --smoke`` uses it.
 """
 
 from __future__ import annotations
@@ -39,11 +40,11 @@ ROOT = Path(__file__).resolve().parent.parent
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-def chapters() -> list[Path]:
-    """The notebooks of ``_toc.yml``, in toc order."""
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text(encoding="utf-8"))
+def chapters(root: Path = ROOT) -> list[Path]:
+    """The notebooks of ``root/_toc.yml``, in toc order."""
+    toc = yaml.safe_load((root / "_toc.yml").read_text(encoding="utf-8"))
     files = [entry["file"] for part in toc["parts"] for entry in part["chapters"]]
-    return [ROOT / f"{name}.ipynb" for name in files if (ROOT / f"{name}.ipynb").is_file()]
+    return [root / f"{name}.ipynb" for name in files if (root / f"{name}.ipynb").is_file()]
 
 
 def _execute(path: Path, timeout: int):
@@ -56,12 +57,12 @@ def _execute(path: Path, timeout: int):
     return notebook, result.time, None
 
 
-def main(build: Path, strict: bool = False) -> int:
-    config = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
+def main(build: Path, strict: bool = False, root: Path = ROOT) -> int:
+    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
     timeout = int(config["execute"]["timeout"])
     cache = get_cache(str((build / ".jupyter_cache").resolve()))
     outdated = []
-    for path in chapters():
+    for path in chapters(root):
         try:
             cache.match_cache_notebook(nbformat.read(path, as_version=4))
         except KeyError:
@@ -80,7 +81,7 @@ def main(build: Path, strict: bool = False) -> int:
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         runs = [(path, pool.submit(_execute, path, timeout)) for path in outdated]
         for path, run in runs:
-            name = path.relative_to(ROOT)
+            name = path.relative_to(root)
             try:
                 notebook, seconds, error = run.result()
             except Exception as crash:  # a kernel that died or did not start, a lost worker
@@ -107,5 +108,8 @@ if __name__ == "__main__":
                         help="build folder; the cache is BUILD/.jupyter_cache (default: _build)")
     parser.add_argument("--strict", action="store_true",
                         help="run every chapter, cached or not; exit 1 if one fails")
+    parser.add_argument("--source", type=Path, default=ROOT,
+                        help="the book's folder, with _config.yml and _toc.yml (default: this "
+                             "repository)")
     arguments = parser.parse_args()
-    sys.exit(main(arguments.build, arguments.strict))
+    sys.exit(main(arguments.build, arguments.strict, arguments.source.resolve()))

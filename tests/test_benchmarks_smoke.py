@@ -1,8 +1,9 @@
 """The benchmarks that no other test runs, in their smoke mode (so none can rot); no timing asserted.
 
 benchmarks/simulator.py, explorer.py and train_dqn.py have their smoke runs in
-test_simulator.py, test_benchmark_explorer.py and test_dqn_benchmark.py;
-benchmarks/book_build.py is what ``make book`` does, run by CI every time.
+test_simulator.py, test_benchmark_explorer.py and test_dqn_benchmark.py.
+benchmarks/book_build.py's smoke run builds a one-notebook book, not the course's (``make book``
+builds that in CI anyway).
 """
 
 import subprocess
@@ -17,6 +18,8 @@ ROOT = Path(__file__).resolve().parent.parent
 @pytest.mark.parametrize("script, printed", [
     ("compare.py", ["compare time:", "explorer update"]),
     ("delta_scene.py", ["scene"]),
+    ("book_build.py", ["clean full build, make book", "1 notebooks executed",
+                       "rebuild, no code change", "0 notebooks executed (target 0: met)"]),
 ])
 def test_benchmark_runs_in_smoke_mode(script, printed):
     run = subprocess.run([sys.executable, str(ROOT / "benchmarks" / script), "--smoke"], cwd=ROOT,
