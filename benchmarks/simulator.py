@@ -61,16 +61,18 @@ def bandwidth_bound(pairs: int, batch: int, samples: int) -> float:
 def interleaved(designs, plants, t, batch: int, positions: np.ndarray) -> tuple[float, float, float]:
     """Seconds of the exact simulator and of lsim over all pairs, batch by batch, side by side.
 
-    Each batch is simulated exactly (``batch`` pairs in one call, positions kept)
-    and then by lsim pair by pair, so that both see the same machine load.
+    Each batch is simulated exactly (``batch`` pairs in one call; the positions are then copied
+    into ``positions``, outside the timing, as lsim's output is not copied either) and then by
+    lsim pair by pair, so that both see the same machine load.
     Returns both times and the largest relative difference of y.
     """
     ours, theirs, worst = 0.0, 0.0, 0.0
     for first in range(0, len(designs), batch):
         rows = slice(first, first + batch)
         start = time.perf_counter()
-        positions[rows] = el.simulate(designs[rows], plants[rows], t).position
+        response = el.simulate(designs[rows], plants[rows], t)
         ours += time.perf_counter() - start
+        positions[rows] = response.position  # kept for the comparison, outside the timing
         for i in range(first, min(first + batch, len(designs))):
             g = plants[i].transfer_function()
             start = time.perf_counter()
@@ -99,7 +101,8 @@ def main(argv=None) -> int:
         parser.error("--pairs and --batch must be >= 1")
     designs, plants = random_pairs(args.pairs, args.seed)
     t = np.arange(0.0, 2.0, 1e-4)  # every move ends by 1 s; 1 s of swing after
-    positions = np.zeros((args.pairs, t.size))
+    positions = np.empty((args.pairs, t.size))
+    positions.fill(0.0)  # paged in now: its first touch is not the simulator's time
 
     el.simulate(designs[: args.batch], plants[: args.batch], t)  # warm-up: imports, first buffers
     bound = bandwidth_bound(args.pairs, args.batch, t.size)
