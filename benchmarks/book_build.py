@@ -29,6 +29,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import yaml
+
 ROOT = Path(__file__).resolve().parent.parent
 JUPYTER_BOOK = Path(sys.executable).with_name("jupyter-book")
 TARGET_SECONDS = 60.0
@@ -61,8 +63,8 @@ def build(source: Path, output: Path, side_by_side: bool) -> tuple[float, int]:
 def smoke_book(folder: Path) -> Path:
     """A book of one page and one notebook (one code cell) in ``folder``, executed as the
     course's is (its ``execute`` settings)."""
-    course = (ROOT / "_config.yml").read_text(encoding="utf-8")
-    timeout = re.search(r"^  timeout: (\d+)", course, re.MULTILINE).group(1)
+    course = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
+    timeout = course["execute"]["timeout"]
     (folder / "_config.yml").write_text(
         "title: smoke\nonly_build_toc_files: true\nexclude_patterns: [_build]\n"
         f"execute:\n  execute_notebooks: cache\n  timeout: {timeout}\n  allow_errors: false\n",
@@ -112,5 +114,5 @@ def main(smoke: bool = False) -> None:
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--smoke", action="store_true",
-                        help="the same builds of a one-notebook book (seconds; for CI)")
+                        help="make book's build and the rebuild of a one-notebook book (for CI)")
     main(parser.parse_args().smoke)

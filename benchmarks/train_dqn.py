@@ -10,6 +10,9 @@ Run: ``.venv/bin/python benchmarks/train_dqn.py MODE [--seeds N] [--smoke]``, MO
   compared with its target (:data:`elastolab.evaluation.generalisation.TARGETS`).  Prints a
   table per method and the medians over seeds; writes
   ``elastolab/data/<method>/goal_seeds.json`` (every seed's row) for chapter 3.
+  ``--set FIELD=VALUE`` (repeatable, VALUE as JSON) trains a variant of the
+  recipe instead (``--goal --method dqn --set initial_error=0.0005``) and writes
+  its table to ``<method>_goal_seeds.json`` in the current folder.
 * ``--table1``: the paper's Table 1 settings (delivered: the last network),
   seeds 0..2; writes ``elastolab/data/dqn/table1_log.json`` (learning curve
   of every seed, the final raw and smoothed corrections, how bang-bang they
@@ -68,13 +71,17 @@ def trained_agent(config, seed, progress=False):
     return Agent(weights, config, seed, {}), result
 
 
-def goal(configs, seeds, runs, smoke, out):
+def goal(configs, seeds, runs, smoke, out, changes=None):
+    """Every seed of every config trained alone, scored against its target; ``changes``: config
+    fields to replace (a variant: its table goes to ``out``, not to the shipped data)."""
     rows = {}
     for config in configs:
+        config = config.replace(**(changes or {}))
         if smoke:
             config = config.replace(episodes=4, learning_starts=0, validate_every=2, envs=2)
         print(f"\n{config.name}: {config.episodes} episodes x {config.envs} environments, "
-              "delivered = best on the held-out validation cases")
+              "delivered = best on the held-out validation cases"
+              + "".join(f"; {k} = {v!r}" for k, v in (changes or {}).items()))
         print(" seed |  wall (cpu)   | training | worst over T (ratio @ T) | masses: reduction vs solid"
               " (150, 200, 350, 450 g)  | target ideal | testbed: worst T, 350/450 g | target")
         rows[config.name] = []
@@ -118,7 +125,8 @@ def goal(configs, seeds, runs, smoke, out):
                   for m in sorted(table[0]["mass_reduction"])))
         print(f" target met on the ideal plant and the testbed within {GOAL_SECONDS:g} s: "
               f"{both} of {len(table)} seeds (goal: >= 4 of 5)")
-        path = (Path(out) if smoke else DATA[config.name]) / "goal_seeds.json"
+        path = (Path(out) / f"{config.name}_goal_seeds.json" if smoke or changes
+                else DATA[config.name] / "goal_seeds.json")
         path.write_text(json.dumps(table, indent=1) + "\n")
         print(f"written to {path}")
 
@@ -317,12 +325,33 @@ def main(argv=None):
     parser.add_argument("--method", default=None, choices=("dqn", "dqn_markov"),
                         help="only this agent in --goal; the agent of --ablation "
                              "(default: both in --goal, dqn_markov in --ablation)")
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=VALUE",
+                        help="--goal with a config field changed (repeatable; VALUE as JSON, "
+                             "e.g. initial_error=0.0005); the table is written to the current "
+                             "folder, not to the shipped data")
     args = parser.parse_args(argv)
+    changes = {}
+    for item in args.set:
+        field, _, value = item.partition("=")
+        if field not in DQN.__dataclass_fields__ or field == "name" or not value:
+            parser.error(f"--set needs FIELD=VALUE with FIELD a DQNConfig field other than "
+                         f"name; got {item!r}")
+        try:
+            changes[field] = json.loads(value)
+        except json.JSONDecodeError:
+            changes[field] = value
     modes = [m for m in ("goal", "table1", "sb3_recipe", "ablation", "threads", "sweep")
              if getattr(args, m)]
     if not modes:
         parser.error("choose at least one of --goal, --table1, --sb3-recipe, --ablation, "
                      "--threads, --sweep")
+    if changes and "goal" not in modes:
+        parser.error("--set changes the configs of --goal only")
+    try:
+        for config in (DQN, DQN_MARKOV):
+            config.replace(**changes)
+    except (TypeError, ValueError) as error:
+        parser.error(f"--set: {error}")
     print(f"cores: {os.cpu_count()}, load average before: {load_average()}")
     scratch = tempfile.TemporaryDirectory() if args.smoke else None
     outputs = {"goal": Path(scratch.name) if scratch else Path("."),
@@ -332,7 +361,7 @@ def main(argv=None):
     runs = 2 if args.smoke else args.runs
     if "goal" in modes:
         goal([CONFIGS[args.method]] if args.method else [DQN, DQN_MARKOV], range(count or 5),
-             runs, args.smoke, outputs["goal"])
+             runs, args.smoke, outputs["goal"], changes)
     if "table1" in modes:
         table1(range(count or 3), args.smoke, outputs["table1"])
     if "sb3_recipe" in modes:

@@ -21,6 +21,7 @@ from elastolab.cli import main
 from elastolab.designs import shaping
 from elastolab.designs.dqn import agent as checkpoint
 from elastolab.designs.dqn import feedback
+from elastolab.designs.dqn.config import DQN
 from elastolab.evaluation import experiments, testbed
 from elastolab.model.simulator import ExactSolution
 from elastolab.presentation import delta
@@ -112,6 +113,8 @@ CASES = {
     "law returns gains inf": (lambda: feedback.training_returns(gains=(math.inf,)), ["gains", "finite", "inf"]),
     "law returns feedforward": (lambda: feedback.training_returns(-1.0), ["feedforward", ">= 0", "-1"]),
     "law returns starts": (lambda: feedback.training_returns(starts=[[0.0, math.nan]]), ["starts", "(n, 2)"]),
+    "config units a number": (lambda: DQN.replace(observation_units=3), ["observation_units", "(m, m/s)", "3"]),
+    "config gamma": (lambda: DQN.replace(gamma=1.0), ["gamma", "[0, 1)", "1.0"]),
     # evaluation
     "experiment kind": (lambda: experiments.run_experiment("speed", runs=1), ["experiment", "'time', 'mass'", "'speed'"]),
     "experiment runs": (lambda: experiments.run_experiment("time", runs=0), ["runs", "integer >= 1", "got 0"]),

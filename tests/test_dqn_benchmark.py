@@ -8,7 +8,8 @@ SCRIPT = Path(__file__).resolve().parents[1] / "benchmarks" / "train_dqn.py"
 
 
 MODES = {  # mode: what its output must say
-    "--goal": ["dqn:", "dqn_markov:", "target met on the ideal plant"],
+    "--goal": ["dqn:", "dqn_markov:", "target met on the ideal plant",
+               "; gamma = 0.8", "dqn_markov_goal_seeds.json"],   # with --set, below
     "--table1": ["Table 1 settings"],
     "--ablation": ["replay buffer ablation"],
     "--threads": ["gradient step"],
@@ -19,8 +20,9 @@ MODES = {  # mode: what its output must say
 
 def test_benchmark_smoke_modes_run(tmp_path):
     # One process for every mode: torch and its compiler stack take ~9 s to import.
-    out = subprocess.run([sys.executable, str(SCRIPT), "--smoke", *MODES], capture_output=True,
-                         text=True, cwd=tmp_path, timeout=600)
+    # --set: --goal trains a variant of the configs (here gamma as it is: the same runs)
+    out = subprocess.run([sys.executable, str(SCRIPT), "--smoke", *MODES, "--set", "gamma=0.8"],
+                         capture_output=True, text=True, cwd=tmp_path, timeout=600)
     assert out.returncode == 0, out.stderr[-2000:]
     for mode, expected in MODES.items():
         for text in expected:

@@ -63,9 +63,9 @@ class DQNConfig:
     settling_time: float = PAPER.settling_time
 
     def __post_init__(self):
-        object.__setattr__(self, "observation_units", tuple(self.observation_units))
-        if len(self.observation_units) != 2:
+        if not hasattr(self.observation_units, "__len__") or len(self.observation_units) != 2:
             raise ValueError(f"observation_units must be (m, m/s); got {self.observation_units!r}")
+        object.__setattr__(self, "observation_units", tuple(self.observation_units))
         for i, unit in enumerate(self.observation_units):
             check.positive(f"observation_units[{i}]", unit)
         if not isinstance(self.zero_output, bool):
