@@ -115,6 +115,7 @@ CASES = {
     "law returns starts": (lambda: feedback.training_returns(starts=[[0.0, math.nan]]), ["starts", "(n, 2)"]),
     "config units a number": (lambda: DQN.replace(observation_units=3), ["observation_units", "(m, m/s)", "3"]),
     "config gamma": (lambda: DQN.replace(gamma=1.0), ["gamma", "[0, 1)", "1.0"]),
+    "config mirror": (lambda: DQN.replace(mirror=1), ["mirror", "True or False", "1"]),
     # evaluation
     "experiment kind": (lambda: experiments.run_experiment("speed", runs=1), ["experiment", "'time', 'mass'", "'speed'"]),
     "experiment runs": (lambda: experiments.run_experiment("time", runs=0), ["runs", "integer >= 1", "got 0"]),

@@ -10,7 +10,9 @@ from elastolab.designs.dqn.config import DQN, DQN_MARKOV, TABLE1, DQNConfig
 from elastolab.designs.dqn.network import QNetwork, double_dqn_target
 from elastolab.designs.dqn.policy import q_values
 from elastolab.designs.dqn.smoothing import raw_profile, smooth, smooth_corrections
-from elastolab.designs.dqn.training import ReplayBuffer, n_step_transitions, td_loss, train
+from elastolab.designs.dqn.training import (ReplayBuffer, mirrored, n_step_transitions, td_loss,
+                                             train)
+from elastolab.designs.dqn.vector_env import VectorElasticHandling
 
 
 def _handcrafted(values_of_state):
@@ -112,6 +114,33 @@ def test_n_step_returns_cut_at_the_episode_end():
     np.testing.assert_allclose(ret[0], [1 + 0.5 * 2, 2 + 0.5 * 3, 3])
     np.testing.assert_allclose(discount[0], [0.25, 0.0, 0.0])
     np.testing.assert_array_equal(s_next[0, 0], obs[0, 0, 2])
+
+
+@pytest.mark.parametrize("observation", ["error", "markov"])
+def test_mirrored_transitions_are_those_of_the_mirrored_move(observation):
+    """mirrored's claim, against the environment: the move of -0.55 m, started from -(e, e') and
+    with every correction negated, gives -S, -A, the same n-step return and -S'."""
+    rng = np.random.default_rng(3)
+    actions = rng.integers(0, ACTIONS.size, (1, 2, 40))
+    errors = rng.uniform(-1.0, 1.0, (2, 2)) * (0.002, 0.05)
+
+    def transitions(distance, acts, errs):
+        envs = VectorElasticHandling(2, distance=distance, observation=observation)
+        obs, rewards = [envs.reset(errs)], []
+        for k in range(acts.shape[-1]):
+            o, r, _ = envs.step(acts[0, :, k])
+            obs.append(o)
+            rewards.append(r)
+        return n_step_transitions(np.stack(obs, 1)[None], acts, np.stack(rewards, 1)[None], 0.8, 3)
+
+    ours = transitions(0.55, actions, errors)
+    both = mirrored(ours)
+    theirs = transitions(-0.55, ACTIONS.size - 1 - actions, -errors)
+    for original, image, mirror_move in zip(ours, both, theirs):
+        n = original.shape[1]
+        np.testing.assert_array_equal(image[:, :n], original)
+        np.testing.assert_allclose(image[:, n:], mirror_move, rtol=1e-9, atol=1e-12)
+    assert np.abs(ours[0]).max() > 0.1 and np.abs(ours[2]).max() > 1e-3   # not a trivial episode
 
 
 def test_replay_buffer_keeps_only_the_most_recent_transitions():

@@ -42,6 +42,7 @@ class DQNConfig:
     target_update: int = 30              # N: gradient steps between target copies
     loss: str = "mse"                    # "mse" or "huber" (smooth L1, delta 1)
     zero_output: bool = False            # output layer starts at 0 (optimistic: all actions 0)
+    mirror: bool = False                 # learn from every transition mirrored as well, (-S, -A)
     exploration_decay: float = 0.0036    # eps = max(eps_min, exp(-decay * episode))
     exploration_min: float = 0.01
     exploration_radius: int = 100        # random action uniform within +-radius of the greedy
@@ -68,8 +69,9 @@ class DQNConfig:
         object.__setattr__(self, "observation_units", tuple(self.observation_units))
         for i, unit in enumerate(self.observation_units):
             check.positive(f"observation_units[{i}]", unit)
-        if not isinstance(self.zero_output, bool):
-            raise ValueError(f"zero_output must be True or False; got {self.zero_output!r}")
+        for name in ("zero_output", "mirror"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False; got {getattr(self, name)!r}")
         for name in ("episodes", "buffer_size", "batch_size", "target_update", "envs",
                      "updates_per_step", "n_step", "validate_every"):
             check.integer_at_least(name, getattr(self, name), 1)

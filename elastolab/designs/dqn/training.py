@@ -35,7 +35,7 @@ from .policy import greedy
 from .validation import Validator, residual_map, validation_cases
 from .vector_env import VectorElasticHandling, rollout
 
-__all__ = ["TrainingResult", "train", "ReplayBuffer", "n_step_transitions", "td_loss",
+__all__ = ["TrainingResult", "train", "ReplayBuffer", "n_step_transitions", "mirrored", "td_loss",
            "TORCH_THREADS"]
 
 TORCH_THREADS = 1
@@ -89,6 +89,19 @@ def n_step_transitions(obs, actions, rewards, gamma: float, n: int):
 
     return (flat(obs[:, :, :steps]), flat(actions), flat(ret), flat(obs[:, :, last]),
             flat(np.broadcast_to(discount, ret.shape)))
+
+
+def mirrored(transitions):
+    """The transitions followed by their mirror images (-S, -A, G, -S', discount).
+
+    Eqs. (7) and (18) are unchanged when e, e', y_ref'' and a all change sign: the mirror
+    image of a transition is what the same episode gives when the move goes the other way
+    (``-distance``) and every correction is negated, with the same reward.  Shapes as
+    :func:`n_step_transitions` returns them (seeds, n, ...); the result has 2 n per seed.
+    """
+    obs, action, ret, next_obs, discount = transitions
+    images = (-obs, ACTIONS.size - 1 - action, ret, -next_obs, discount)
+    return tuple(np.concatenate([a, b], axis=1) for a, b in zip(transitions, images))
 
 
 def td_loss(online: QNetwork, target: QNetwork, batch, loss: str = "mse") -> torch.Tensor:
@@ -163,16 +176,18 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
     envs = VectorElasticHandling(count * c.envs, load, c.duration, c.distance, c.control_step,
                                  c.settling_time, **c.env_options)
     steps, size = envs.steps, envs.observation_size
-    if c.buffer_size < c.envs * steps:
-        raise ValueError(f"buffer_size must be at least envs * steps per episode "
-                         f"({c.envs * steps}); got {c.buffer_size}")
+    per_episode = c.envs * steps * (2 if c.mirror else 1)  # transitions stored per episode
+    if c.buffer_size < per_episode:
+        raise ValueError(f"buffer_size must be at least envs * steps per episode"
+                         f"{' x 2 (mirror)' if c.mirror else ''} ({per_episode}); "
+                         f"got {c.buffer_size}")
     online = QNetwork(count, seeds, size, c.zero_output)
     target = QNetwork(count, seeds, size, c.zero_output)
     target.load_state_dict(online.state_dict())
     optimizer = torch.optim.Adam(online.parameters(), lr=c.learning_rate, fused=True)
     acting = online.numpy_views()  # numpy views of the online weights: greedy actions
     # N_B transitions, but never more than the run produces (the ring never wraps then).
-    buffer = ReplayBuffer(count, min(c.buffer_size, c.episodes * c.envs * steps), size)
+    buffer = ReplayBuffer(count, min(c.buffer_size, c.episodes * per_episode), size)
     validator = Validator(validation_cases(c.time_fraction, load.mass, c.duration), count,
                           load, c.env_options, c.smoothing, c.distance, c.control_step,
                           c.settling_time)
@@ -223,7 +238,8 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
                         if gradient_steps % c.target_update == 0:
                             target.load_state_dict(online.state_dict())  # theta^- <- theta
             obs_seq[:, :, steps] = obs
-            buffer.add(*n_step_transitions(obs_seq, act_seq, rew_seq, c.gamma, c.n_step))
+            transitions = n_step_transitions(obs_seq, act_seq, rew_seq, c.gamma, c.n_step)
+            buffer.add(*(mirrored(transitions) if c.mirror else transitions))
 
             # 3. Validate the greedy policy on the held-out cases; keep the best network.
             if (episode + 1) % c.validate_every == 0 or episode + 1 == c.episodes:
