@@ -12,7 +12,8 @@ error as it always does.
 
 Usage (``make book`` runs it)::
 
-    python book/execute.py [--strict] [--source BOOK] [BUILD_FOLDER]   # default _build; cache: BUILD_FOLDER/.jupyter_cache
+    python book/execute.py [--strict] [--source BOOK] [BUILD_FOLDER]
+    # BUILD_FOLDER: default _build; the cache is BUILD_FOLDER/.jupyter_cache
 
 ``--strict`` (``make course-check``): run every chapter, cached or not, and exit with code 1 if
 one fails, so that every chapter must run in the student's install, before the build or any tool

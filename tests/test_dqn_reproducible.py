@@ -62,7 +62,8 @@ def test_the_shipped_agent_is_what_todays_code_trains(method, stop_training_afte
     assert len(logged) >= len(mine_log)
     for mine, theirs in zip(mine_log, logged):
         assert mine["episode"] == theirs["episode"]
-        assert mine["validation_score"][0] == pytest.approx(theirs["validation_score"], rel=TOLERANCE)
+        assert mine["validation_score"][0] == pytest.approx(theirs["validation_score"],
+                                                            rel=TOLERANCE)
 
 
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])

@@ -3,7 +3,8 @@
 :func:`train` runs one independent Double DQN per seed, all seeds as one
 batched :class:`~elastolab.designs.dqn.network.QNetwork`:
 
-1. collect one episode in every environment copy with eps-greedy actions;
+1. collect one episode in every environment copy with eps-greedy actions (with
+   ``config.mirror``, store every transition's mirror image as well: :func:`mirrored`);
 2. after every environment step, sample minibatches from the replay buffer
    and take gradient steps on (Q(S, A) - U)^2 (or its Huber form), U the
    Double DQN target of eq. (6), with ``torch.optim.Adam``; copy the online
@@ -35,8 +36,8 @@ from .policy import greedy
 from .validation import Validator, residual_map, validation_cases
 from .vector_env import VectorElasticHandling, rollout
 
-__all__ = ["TrainingResult", "train", "ReplayBuffer", "n_step_transitions", "mirrored", "td_loss",
-           "TORCH_THREADS"]
+__all__ = ["TrainingResult", "train", "ReplayBuffer", "n_step_transitions", "mirrored",
+           "td_loss", "TORCH_THREADS"]
 
 TORCH_THREADS = 1
 """Threads torch uses while training: a 2-48-101 network is too small to share
