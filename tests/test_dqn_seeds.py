@@ -5,6 +5,8 @@ import json
 import numpy as np
 import pytest
 
+import elastolab as el
+from elastolab.designs.dqn.agent import shipped_agent
 from elastolab.designs.dqn.config import CONFIGS
 from elastolab.designs.dqn.seeds import GOAL_FILES, load_goal_seeds, seed_medians
 from elastolab.evaluation.generalisation import PLANT_MASSES, TARGETS
@@ -26,7 +28,13 @@ def test_shipped_goal_rows_are_five_seeds_judged_by_their_target(method):
     medians = seed_medians(rows)
     assert medians["training_reduction"] == pytest.approx(np.median([r["training_reduction"] for r in rows]))
     assert medians["met"] <= min(medians["met_ideal"], medians["met_testbed"])
-    assert CONFIGS[method].episodes == 800
+    # the rows are today's recipe: its seed 0 is the shipped agent, trained with CONFIGS[method]
+    agent = shipped_agent(method)
+    assert agent.config == CONFIGS[method] and agent.seed == 0
+    reference = el.rest_to_rest(0.55, 0.4)
+    reduction = el.reduction(el.residual_acceleration(agent.design(reference, el.TESTBED), el.TESTBED),
+                             el.residual_acceleration(reference, el.TESTBED))
+    assert rows[0]["training_reduction"] == pytest.approx(reduction, rel=1e-9)
 
 
 @pytest.mark.parametrize("content, words", [

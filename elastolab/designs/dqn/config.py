@@ -129,25 +129,35 @@ TABLE1 = DQNConfig()
 """The paper's Table 1 (see the module docstring for how 'decay' is read)."""
 
 DQN = DQNConfig(
-    name="dqn", episodes=800, learning_rate=5e-4, final_learning_rate=5e-5, gamma=0.8,
-    n_step=3, exploration_decay=0.01, exploration_min=0.5, exploration_radius=2, envs=8,
-    target_update=100, validate_every=5, deliver="validated", buffer_size=5000,
-    initial_error=0.002, initial_rate=0.05, zero_output=True, jerk_weight=1e-12,
+    name="dqn", episodes=1000, learning_rate=5e-4, final_learning_rate=5e-5, gamma=0.9,
+    batch_size=256, n_step=3, exploration_decay=0.01, exploration_min=0.5, exploration_radius=2,
+    envs=8, target_update=100, validate_every=5, deliver="validated", buffer_size=5000,
+    initial_error=0.0005, initial_rate=0.0125, mirror=True, zero_output=True, jerk_weight=1e-12,
 )
 """The paper's agent (eq. 17 state, eq. 18 reward, 101 actions, 2-48-101, eq. 6 target).
 
-What the paper leaves open, chosen by measurement (single-seed comparisons while building):
-episodes start from random tracking errors (|e| <= 2 mm, |e'| <= 0.05 m/s), so Q is
-learned on a neighbourhood of the origin; exploration jitters the greedy action by up to
-2 indices (1.2 mm) half of the time, so the neighbouring actions' values are learned; the
-output layer starts at zero; gamma 0.8 with 3-step returns, 8 episodes in lock step, a
-replay memory of 5,000 transitions; every 5 episodes the greedy policy is scored on the
-held-out cases of :mod:`.validation` and the best network is delivered; the smoothing
-keeps pins 0-2 and penalises jerk (1e-12 s^6, about 16 Hz)."""
+What the paper leaves open, chosen by measurement (``benchmarks/train_dqn.py --goal --set``,
+five seeds a variant): episodes start from random tracking errors (|e| <= 0.5 mm,
+|e'| <= 0.0125 m/s), so Q is learned on a neighbourhood of the origin, small enough that
+the objective prefers a stiff tracking law (chapter 3); every transition is also learned
+mirrored (``mirror``), so the greedy action at e = e' = 0 is no correction; exploration
+jitters the greedy action by up to 2 indices (1.2 mm) half of the time, so the neighbouring
+actions' values are learned; the output layer starts at zero; gamma 0.9 with 3-step
+returns, minibatches of 256, 8 episodes in lock step, a replay memory of 5,000
+transitions; every 5 episodes the greedy policy is scored on the held-out cases of
+:mod:`.validation` and the best network is delivered; the smoothing keeps pins 0-2 and
+penalises jerk (1e-12 s^6, about 16 Hz)."""
 
 DQN_MARKOV = DQN.replace(name="dqn_markov", observation="markov", time_fraction=0.2, n_step=1,
-                         exploration_radius=3, exploration_min=0.3, zero_output=False)
+                         exploration_radius=3, exploration_min=0.3, zero_output=False,
+                         episodes=800, gamma=0.8, batch_size=128, initial_error=0.002,
+                         initial_rate=0.05, mirror=False)
 """``dqn`` observing y_ref'' as well (a stated departure from eq. 17), with 1-step targets
-(no exploratory actions inside a target) and exploration within 3 indices, 30 % of the time."""
+(no exploratory actions inside a target), exploration within 3 indices, 30 % of the time,
+and ``dqn``'s earlier data gathering: starts up to 2 mm and 0.05 m/s, no mirrored
+transitions, gamma 0.8, minibatches of 128, 800 episodes.  What made ``dqn`` better does not
+help this agent: trained mirrored, five seeds did no better (``benchmarks/train_dqn.py --goal
+--method dqn_markov --set mirror=true``), and smaller starts do not make its objective prefer a
+stiffer law (chapter 3)."""
 
 CONFIGS = {"table1": TABLE1, "dqn": DQN, "dqn_markov": DQN_MARKOV}
