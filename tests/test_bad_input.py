@@ -113,6 +113,7 @@ CASES = {
     "law returns gains inf": (lambda: feedback.training_returns(gains=(math.inf,)), ["gains", "finite", "inf"]),
     "law returns feedforward": (lambda: feedback.training_returns(-1.0), ["feedforward", ">= 0", "-1"]),
     "law returns starts": (lambda: feedback.training_returns(starts=[[0.0, math.nan]]), ["starts", "(n, 2)"]),
+    "law terms gamma": (lambda: feedback.training_terms(gamma=1.5), ["gamma", "[0, 1]", "1.5"]),
     "config units a number": (lambda: DQN.replace(observation_units=3), ["observation_units", "(m, m/s)", "3"]),
     "config gamma": (lambda: DQN.replace(gamma=1.0), ["gamma", "[0, 1)", "1.0"]),
     "config mirror": (lambda: DQN.replace(mirror=1), ["mirror", "True or False", "1"]),

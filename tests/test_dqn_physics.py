@@ -6,7 +6,8 @@ import pytest
 import elastolab as el
 from elastolab.designs.dqn import ACTIONS, ElasticHandlingEnv
 from elastolab.designs.dqn.feedback import (closed_loop_eigenvalues, linear_feedback_corrections,
-                                    law_residuals, linear_feedback_design, training_returns)
+                                    law_residuals, linear_feedback_design, training_returns,
+                                    training_terms)
 from elastolab.designs.dqn.smoothing import smooth, smooth_corrections
 from elastolab.designs.dqn.tracking_error import error_equation
 from elastolab.designs.dqn.validation import FINE_TIMES, Case, ResidualMap
@@ -170,6 +171,33 @@ def test_training_returns_are_what_the_gymnasium_env_pays_the_laws(feedforward):
         env.reset()
         total = sum(env.step(int(np.argmin(np.abs(ACTIONS - a))))[1] for a in corrections)
         assert total == pytest.approx(expected, rel=1e-12)
+
+
+@pytest.mark.parametrize("feedforward", [0.0, LOAD.mass / LOAD.stiffness])
+def test_training_terms_split_what_the_gymnasium_env_pays_the_laws(feedforward):
+    """|e|, |e'| and 0.5 |a| of every step from the env's observations (float32), actions and
+    rewards; the last step's |e| and |e'| include the settling window, so only their sum is
+    checked there.  Discounted, minus their sum is training_returns'."""
+    for gamma in (0.8, 1.0):
+        _, terms = training_terms(feedforward, LOAD, (1.0, 8.0), (0.06,), gamma=gamma)
+        _, returns = training_returns(feedforward, LOAD, (1.0, 8.0), (0.06,), gamma=gamma)
+        np.testing.assert_allclose(-terms.sum(axis=1), returns, rtol=1e-12)
+    pairs, terms = training_terms(feedforward, LOAD, (1.0, 8.0), (0.06,))
+    for (k_e, k_rate), mine in zip(pairs, terms):
+        corrections = linear_feedback_corrections(el.rest_to_rest(0.55, 0.4), LOAD, k_e, k_rate,
+                                                  feedforward=feedforward)
+        env = ElasticHandlingEnv(observation="markov")
+        env.reset()
+        errors, rewards = [], []
+        for a in corrections:
+            obs, reward, *_ = env.step(int(np.argmin(np.abs(ACTIONS - a))))
+            errors.append(np.abs(obs[:2] * (0.002, 0.05)))
+            rewards.append(reward)
+        assert mine[2] == pytest.approx(0.5 * np.abs(corrections).sum(), rel=1e-12)
+        last = mine[:2] - np.sum(errors[:-1], axis=0)                # the last step's |e|, |e'|
+        assert last.sum() == pytest.approx(-rewards[-1] - 0.5 * np.abs(corrections[-1]), rel=1e-5)
+        assert np.all(last >= errors[-1] * (1 - 1e-5))               # at T, then the window
+        assert mine[1] > 5 * mine[0]                                 # in SI values e' outweighs e
 
 
 def test_law_residuals_of_a_grid_are_the_exact_residuals_of_each_law():

@@ -20,10 +20,11 @@ from .dynamics import ACTIONS, CorrectionDynamics
 from .smoothing import smooth_corrections
 from .validation import Validator, validation_cases
 from .vector_env import (OBSERVATION_SCALE, REFERENCE_ACCELERATION_SCALE, VectorElasticHandling,
-                         episode_return, rollout, start_states)
+                         episode_return, episode_terms, rollout, start_states)
 
 __all__ = ["linear_feedback_corrections", "linear_feedback_design", "closed_loop_eigenvalues",
-           "validated_gains", "law_residuals", "training_returns", "GAIN_GRID", "RATE_GAIN_GRID"]
+           "validated_gains", "law_residuals", "training_returns", "training_terms", "GAIN_GRID",
+           "RATE_GAIN_GRID"]
 
 
 def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTBED,
@@ -223,13 +224,40 @@ def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     >>> pairs.tolist(), bool(returns[1] > returns[0])    # feedback earns more than none
     ([[0.0, 0.06], [5.0, 0.06]], True)
     """
+    pairs, law, envs, starts = _training_episodes(feedforward, load, gains, rate_gains, duration, starts)
+    returns = episode_return(law, envs, gamma, starts)
+    return pairs, returns.reshape(len(pairs), -1).mean(axis=1)
+
+
+def training_terms(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
+                   gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID, duration: float = 0.4,
+                   gamma: float = 1.0, starts=None) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`training_returns` split into the reward's three terms: what each law pays for.
+
+    Parameters as :func:`training_returns`.  Returns (pairs (n, 2), terms (n, 3)): the mean
+    over the starts of the discounted sums of |e|, |e'| and 0.5 |a| (:data:`REWARD_TERMS
+    <elastolab.designs.dqn.vector_env.REWARD_TERMS>`); minus their sum is the return.
+
+    Examples
+    --------
+    >>> pairs, terms = training_terms(gains=(0.0, 5.0), rate_gains=(0.06,))
+    >>> bool(terms[1, 2] > terms[0, 2])            # the stiffer law corrects more
+    True
+    """
+    pairs, law, envs, starts = _training_episodes(feedforward, load, gains, rate_gains, duration, starts)
+    terms = episode_terms(law, envs, gamma, starts)
+    return pairs, terms.reshape(len(pairs), -1, 3).mean(axis=1)
+
+
+def _training_episodes(feedforward, load, gains, rate_gains, duration, starts):
+    """(pairs, the laws' policy, environments, starts): every law of the grid from every start,
+    one environment copy each, laws in grid order and the starts fastest."""
     pairs = _gain_pairs(gains, rate_gains)
     check.non_negative("feedforward", feedforward, "s^2")
     starts = start_states(starts)
-    laws = np.repeat(pairs, len(starts), axis=0)  # every law from every start, one copy each
+    laws = np.repeat(pairs, len(starts), axis=0)
     envs = VectorElasticHandling(len(laws), load, duration, observation="markov")
-    returns = episode_return(_law(*laws.T, feedforward), envs, gamma, np.tile(starts, (len(pairs), 1)))
-    return pairs, returns.reshape(len(pairs), len(starts)).mean(axis=1)
+    return pairs, _law(*laws.T, feedforward), envs, np.tile(starts, (len(pairs), 1))
 
 
 def _gain_pairs(gains, rate_gains) -> np.ndarray:

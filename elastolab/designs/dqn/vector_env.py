@@ -17,8 +17,8 @@ from .dynamics import ACTIONS, shared_dynamics
 from ...model.scenario import PAPER
 
 __all__ = ["VectorElasticHandling", "OBSERVATIONS", "OBSERVATION_SCALE",
-           "REFERENCE_ACCELERATION_SCALE", "ACTION_PENALTY", "rollout", "episode_return",
-           "start_states"]
+           "REFERENCE_ACCELERATION_SCALE", "ACTION_PENALTY", "REWARD_TERMS", "rollout",
+           "episode_return", "episode_terms", "start_states"]
 
 OBSERVATIONS = ("error", "markov")
 """``"error"``: (e, e') of eq. (17); ``"markov"``: (e, e', y_ref'') (a departure, see below)."""
@@ -32,6 +32,9 @@ for 0.55 m in 0.4 s)."""
 
 ACTION_PENALTY = 0.5
 """Weight of |a| in the reward of eq. (18)."""
+
+REWARD_TERMS = ("|e|", "|e'|", "0.5 |a|")
+"""The three terms of eq. (18)'s reward, in the order of :attr:`VectorElasticHandling.terms`."""
 
 
 class VectorElasticHandling:
@@ -127,6 +130,7 @@ class VectorElasticHandling:
         """
         self.k = 0
         self.state = np.zeros((self.num_envs, 3))  # z = (dx, a): deviation and held correction
+        self.terms = np.zeros((self.num_envs, 3))  # the last reward's terms (REWARD_TERMS)
         if errors is not None:
             errors = np.broadcast_to(np.asarray(errors, dtype=float), (self.num_envs, 2))
             self.state[:, :2] = np.linalg.solve(self.model.output, -errors.T).T  # e = -output dx
@@ -144,7 +148,10 @@ class VectorElasticHandling:
         return self.state[:, 2].copy()
 
     def step(self, actions) -> tuple[np.ndarray, np.ndarray, bool]:
-        """Apply action indices (num_envs,) in 0..100; returns (obs, reward, done)."""
+        """Apply action indices (num_envs,) in 0..100; returns (obs, reward, done).
+
+        Afterwards :attr:`terms` (num_envs, 3) holds the reward's three terms
+        (:data:`REWARD_TERMS`), each >= 0: the reward is minus their sum."""
         if self.k >= self.steps:
             raise ValueError("the episode has ended; call reset() first")
         a = ACTIONS[np.asarray(actions)]
@@ -154,8 +161,11 @@ class VectorElasticHandling:
         self.k += 1
         done = self.k == self.steps
         reward = -(np.abs(error).sum(axis=1) + ACTION_PENALTY * np.abs(a))
+        self.terms = np.column_stack([np.abs(error), ACTION_PENALTY * np.abs(a)])
         if done:
-            reward -= np.abs(model.settling_error(state[:, :2])).sum(axis=(1, 2))
+            settling = np.abs(model.settling_error(state[:, :2]))
+            reward -= settling.sum(axis=(1, 2))
+            self.terms[:, :2] += settling.sum(axis=1)
             state[:, 2] = 0.0  # the TCP at the goal
             error = model.error(self.k, state)
         return self._observe(error), reward, done
@@ -227,13 +237,32 @@ def start_states(starts=None) -> np.ndarray:
     return starts
 
 
+def episode_terms(policy, envs: VectorElasticHandling, gamma: float = 1.0,
+                  errors=None) -> np.ndarray:
+    """The three terms of :func:`episode_return` (:data:`REWARD_TERMS`), discounted the same way:
+    shape (num_envs, 3), each >= 0, minus their sum the return.
+
+    Examples
+    --------
+    >>> envs = VectorElasticHandling(1)
+    >>> still = lambda obs: np.full(len(obs), 50)            # a = 0: no correction to pay for
+    >>> terms = episode_terms(still, envs)
+    >>> bool(terms[0, 2] == 0.0), bool(np.isclose(-terms.sum(), episode_return(still, envs)[0]))
+    (True, True)
+    """
+    if not 0.0 <= gamma <= 1.0:
+        raise ValueError(f"gamma must be in [0, 1]; got {gamma!r}")
+    return _episode(policy, envs, gamma, errors)[2]
+
+
 def _episode(policy, envs: VectorElasticHandling, gamma: float = 1.0,
-             errors=None) -> tuple[np.ndarray, np.ndarray]:
+             errors=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     obs = envs.reset(errors)
-    actions, total = [], np.zeros(envs.num_envs)
+    actions, total, terms = [], np.zeros(envs.num_envs), np.zeros((envs.num_envs, 3))
     for k in range(envs.steps):
         a = np.asarray(policy(obs))
         obs, reward, _ = envs.step(a)
         actions.append(a)
         total += gamma**k * reward
-    return ACTIONS[np.stack(actions, axis=1)], total
+        terms += gamma**k * envs.terms
+    return ACTIONS[np.stack(actions, axis=1)], total, terms
