@@ -1,9 +1,9 @@
 """The replay-buffer ablation of chapter 3: Table 1's buffer of 1e6 against the recipe's 5,000.
 
 ``benchmarks/train_dqn.py --ablation`` runs it with ``dqn_markov`` and writes
-``elastolab/data/dqn_markov/buffer_ablation.json``; the earlier run with the
-eq. (17) state is ``elastolab/data/dqn/buffer_ablation.json``.  Chapter 3
-loads and plots them.
+``elastolab/data/dqn_markov/buffer_ablation.json``; ``--ablation --method dqn``
+runs it with the eq. (17) state and writes ``elastolab/data/dqn/buffer_ablation.json``.
+Chapter 3 loads and tabulates them.
 """
 
 from __future__ import annotations
