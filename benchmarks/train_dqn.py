@@ -19,8 +19,9 @@ Run: ``.venv/bin/python benchmarks/train_dqn.py MODE [--seeds N] [--smoke]``, MO
   are) for chapter 3.
 * ``--sb3-recipe``: Stable-Baselines3's DQN with the ``dqn`` settings it can
   express, on the same Gymnasium environment (same random starts), side by
-  side with elastolab's run on the same seeds; both validated every 10
-  episodes on the same held-out cases.  Prints the wall time each needs to
+  side with elastolab's run on the same seeds, both without ``mirror`` (SB3
+  learns only from the transitions it collects); both validated every
+  ``validate_every`` episodes on the same held-out cases.  Prints the wall time each needs to
   reach the same validation score and the ratio.  SB3 2.9.2 uses the vanilla
   target of eq. (5), not Double DQN's eq. (6).
 * ``--ablation``: ``dqn_markov`` (or ``--method dqn``) with Table 1's replay
@@ -184,8 +185,9 @@ def sb3_recipe(seeds, smoke):
     from elastolab import TESTBED  # importing elastolab registers the environment
     from elastolab.designs.dqn.training import train
 
-    config = DQN if not smoke else DQN.replace(episodes=4, learning_starts=0, validate_every=2,
-                                               envs=2)
+    config = DQN.replace(mirror=False)  # SB3 learns from the transitions it collects only
+    if smoke:
+        config = config.replace(episodes=4, learning_starts=0, validate_every=2, envs=2)
     steps = round(config.duration / config.control_step)
     budget = config.episodes * config.envs * steps
     final_lr = config.final_learning_rate or config.learning_rate
