@@ -23,10 +23,10 @@ from elastolab.designs.dqn.agent import SHIPPED, shipped_agent
 from elastolab.designs.dqn.config import CONFIGS, TABLE1
 from elastolab.designs.dqn.table1 import TABLE1_LOG
 
-TRAINED_ON = {"dqn": "AVX2", "dqn_markov": "AVX512", "table1": "AVX512"}
+TRAINED_ON = {"dqn": "AVX2", "dqn_markov": "AVX2", "table1": "AVX512"}
 """torch's CPU kernels on the machine that trained each shipped run
-(``torch.backends.cpu.get_cpu_capability()``): ``dqn``'s agent and buffer ablation were trained
-again on 2026-12-22 with its new recipe, the others earlier."""
+(``torch.backends.cpu.get_cpu_capability()``): both agents and their buffer ablations were
+trained again on 2026-12-22 with their new recipes, the Table 1 log earlier."""
 
 SAME_KERNELS, OTHER_KERNELS = 1e-13, 1e-10
 """How closely a run trained again must follow the shipped one (relative).  With the kernels that

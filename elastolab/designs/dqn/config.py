@@ -149,15 +149,14 @@ transitions; every 5 episodes the greedy policy is scored on the held-out cases 
 penalises jerk (1e-12 s^6, about 16 Hz)."""
 
 DQN_MARKOV = DQN.replace(name="dqn_markov", observation="markov", time_fraction=0.2, n_step=1,
-                         exploration_radius=3, exploration_min=0.3, zero_output=False,
-                         episodes=800, gamma=0.8, batch_size=128, initial_error=0.002,
-                         initial_rate=0.05, mirror=False)
+                         exploration_radius=3, exploration_min=0.3, zero_output=False, mirror=False)
 """``dqn`` observing y_ref'' as well (a stated departure from eq. 17), with 1-step targets
 (no exploratory actions inside a target), exploration within 3 indices, 30 % of the time,
-and ``dqn``'s earlier data gathering: starts up to 2 mm and 0.05 m/s, no mirrored
-transitions, gamma 0.8, minibatches of 128, 800 episodes.  What made ``dqn`` better does not
-help this agent: trained mirrored, five seeds did no better (``benchmarks/train_dqn.py --goal
---method dqn_markov --set mirror=true``), and smaller starts do not make its objective prefer a
-stiffer law (chapter 3)."""
+and no mirrored transitions.  ``dqn``'s starts, gamma, minibatch and episodes serve this
+agent too (five seeds each, ``benchmarks/train_dqn.py --goal --method dqn_markov --set ...``:
+against the earlier settings, starts of 2 mm and 0.05 m/s, gamma 0.8, minibatches of 128 and
+800 episodes, a higher training-case reduction and a smaller worst motion time); mirrored as
+well, the training case and 200 g got worse.  No start size makes its objective prefer a law
+stiff enough for its target (chapter 3)."""
 
 CONFIGS = {"table1": TABLE1, "dqn": DQN, "dqn_markov": DQN_MARKOV}
