@@ -192,7 +192,7 @@ def sb3_recipe(seeds, smoke):
     budget = config.episodes * config.envs * steps
     final_lr = config.final_learning_rate or config.learning_rate
     validator = Validator(validation_cases(config.time_fraction), 1, TESTBED,
-                          config.env_options, config.smoothing)
+                          config.env_options, config.smoothing, readout_width=config.readout_width)
 
     class Validate(BaseCallback):
         def __init__(self):

@@ -179,9 +179,47 @@ def test_delivered_network_is_the_best_on_the_validation_cases():
     assert result.log[-1]["best_validation_score"][0] == min(scores)
     from elastolab.designs.dqn.validation import Validator, validation_cases
 
-    validator = Validator(validation_cases(), 1, el.TESTBED, DQN.env_options, DQN.smoothing)
+    validator = Validator(validation_cases(), 1, el.TESTBED, DQN.env_options, DQN.smoothing,
+                          readout_width=DQN.readout_width)
     rescored = validator.score(validator.residuals(result.weights))[0]
     assert rescored == pytest.approx(min(scores), rel=1e-9)
+
+
+@pytest.mark.parametrize("width", [3, 9])
+def test_readout_is_the_argmax_of_q_averaged_over_neighbouring_actions(width):
+    """Against scipy's moving average (the ends repeated) and the plain argmax for width 1."""
+    from scipy.ndimage import uniform_filter1d
+
+    from elastolab.designs.dqn.policy import greedy, neighbour_mean
+
+    q = QNetwork(2, seeds=[0, 1], inputs=3)
+    weights = q.numpy_views()
+    obs = np.random.default_rng(0).normal(size=(2, 50, 3)).astype(np.float32)
+    values = q_values(weights, obs).astype(np.float64)
+    np.testing.assert_allclose(neighbour_mean(values, width),
+                               uniform_filter1d(values, width, axis=-1, mode="nearest"), atol=1e-12)
+    expected = uniform_filter1d(values, width, axis=-1, mode="nearest").argmax(axis=-1)
+    assert np.array_equal(greedy(weights, obs, width), expected)
+    assert np.array_equal(greedy(weights, obs, 1), values.argmax(axis=-1))
+    assert not np.array_equal(expected, values.argmax(axis=-1))        # the readout matters here
+
+
+def test_training_validates_and_delivers_with_the_configs_readout():
+    from elastolab.designs.dqn.agent import Agent
+    from elastolab.designs.dqn.validation import Validator, validation_cases
+
+    config = DQN.replace(episodes=3, learning_starts=0, validate_every=1, envs=2, readout_width=9,
+                         deliver="last")
+    result = train(config, seeds=[0], progress=False)
+    scores = {width: Validator(validation_cases(), 1, el.TESTBED, config.env_options, config.smoothing,
+                               readout_width=width) for width in (1, 9)}
+    rescored = {w: v.score(v.residuals(result.weights))[0] for w, v in scores.items()}
+    assert rescored[9] == pytest.approx(result.log[-1]["validation_score"][0], rel=1e-9)
+    assert rescored[9] != pytest.approx(rescored[1], rel=1e-6)
+    agent = Agent(result.weights, config, 0, {})
+    reference = el.rest_to_rest(0.55, 0.4)
+    plain = Agent(result.weights, config.replace(readout_width=1), 0, {})
+    assert not np.array_equal(agent.corrections(reference, el.TESTBED), plain.corrections(reference, el.TESTBED))
 
 
 def test_ctrl_c_returns_the_best_network_so_far(stop_training_after):
@@ -238,7 +276,8 @@ def test_jerk_penalty_trades_fit_for_jerk():
      (dict(learning_rate=-1.0), "learning_rate"), (dict(n_step=0), "n_step"),
      (dict(loss="l1"), "loss"), (dict(observation="phase"), "observation"),
      (dict(initial_error=-1e-3), "initial_error"), (dict(jerk_weight=float("nan")), "jerk_weight"),
-     (dict(deliver="best"), "deliver"), (dict(episodes=True), "episodes")],
+     (dict(deliver="best"), "deliver"), (dict(episodes=True), "episodes"),
+     (dict(readout_width=4), "readout_width"), (dict(readout_width=0), "readout_width")],
 )
 def test_bad_config_values_name_the_parameter(changes, name):
     with pytest.raises(ValueError, match=name):

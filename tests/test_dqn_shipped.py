@@ -59,7 +59,8 @@ def test_shipped_agent_was_selected_on_held_out_cases_only(method):
     assert not {c.mass for c in cases} & {0.098, 0.150, 0.200, 0.350, 0.450}
     assert set(VALIDATION_TIMES) <= {c.duration for c in cases}
     assert set(VALIDATION_MASSES) <= {c.mass for c in cases}
-    validator = Validator(cases, 1, el.TESTBED, config.env_options, config.smoothing)
+    validator = Validator(cases, 1, el.TESTBED, config.env_options, config.smoothing,
+                          readout_width=config.readout_width)
     score = validator.score(validator.residuals(agent.weights))[0]
     assert score == pytest.approx(agent.info["best_validation_score"], rel=1e-6)
 

@@ -95,7 +95,7 @@ class Agent:
         return float(episode_return(self._policy, envs, gamma, starts).mean())
 
     def _policy(self, obs: np.ndarray) -> np.ndarray:
-        return greedy(self.weights, obs[:, None, :])[:, 0]
+        return greedy(self.weights, obs[:, None, :], self.config.readout_width)[:, 0]
 
     def _episode(self, reference: Trajectory, load: ElasticLoad,
                  copies: int = 1) -> VectorElasticHandling:

@@ -2,9 +2,10 @@
 
 The network of the paper (sec. 3.2) has 2 inputs, 48 hidden neurons (ReLU)
 and 101 outputs, one Q-value per action.  Its greedy action is two matrix
-products and an argmax.  Weights are plain arrays with a leading axis over
-networks (one per seed): ``w1`` (count, inputs, 48), ``b1`` (count, 1, 48),
-``w2`` (count, 48, 101), ``b2`` (count, 1, 101) -- the layout of
+products and an argmax (with ``dqn``'s readout, of Q averaged over neighbouring
+actions).  Weights are plain arrays with a leading axis over networks (one per
+seed): ``w1`` (count, inputs, 48), ``b1`` (count, 1, 48), ``w2`` (count, 48, 101),
+``b2`` (count, 1, 101) -- the layout of
 :class:`elastolab.designs.dqn.network.QNetwork`, which trains them in torch.
 """
 
@@ -12,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["HIDDEN", "PARAMETERS", "q_values", "greedy", "checked_weights"]
+__all__ = ["HIDDEN", "PARAMETERS", "q_values", "neighbour_mean", "greedy", "checked_weights"]
 
 HIDDEN = 48
 """Neurons of the hidden layer."""
@@ -36,9 +37,34 @@ def q_values(weights: dict, obs: np.ndarray) -> np.ndarray:
     return hidden @ weights["w2"] + weights["b2"]
 
 
-def greedy(weights: dict, obs: np.ndarray) -> np.ndarray:
-    """argmax_a Q(s, a) for observations (count, batch, inputs): action indices (count, batch)."""
-    return q_values(weights, obs).argmax(axis=-1)
+def neighbour_mean(q: np.ndarray, width: int) -> np.ndarray:
+    """``q`` averaged over ``width`` (odd) neighbouring actions along its last axis, the values of
+    the first and last action repeated beyond the ends (shape unchanged).
+
+    Examples
+    --------
+    >>> neighbour_mean(np.array([0.0, 3.0, 0.0, 0.0]), 3).tolist()
+    [1.0, 1.0, 1.0, 0.0]
+    """
+    half = width // 2
+    padded = np.concatenate([np.repeat(q[..., :1], half, axis=-1), q,
+                             np.repeat(q[..., -1:], half, axis=-1)], axis=-1)
+    total = np.cumsum(padded, axis=-1)
+    total = np.concatenate([np.zeros_like(total[..., :1]), total], axis=-1)
+    return (total[..., width:] - total[..., :-width]) / width
+
+
+def greedy(weights: dict, obs: np.ndarray, readout_width: int = 1) -> np.ndarray:
+    """argmax_a Q(s, a) for observations (count, batch, inputs): action indices (count, batch).
+
+    With ``readout_width`` > 1 (odd), the argmax of Q averaged over that many neighbouring
+    actions (:func:`neighbour_mean`): a reading of the network that small differences between
+    neighbouring actions' values do not move.
+    """
+    q = q_values(weights, obs)
+    if readout_width > 1:
+        q = neighbour_mean(q, readout_width)
+    return q.argmax(axis=-1)
 
 
 def checked_weights(state, source: str, actions: int = 101) -> dict:

@@ -10,7 +10,8 @@ batched :class:`~elastolab.designs.dqn.network.QNetwork`:
    Double DQN target of eq. (6), with ``torch.optim.Adam``; copy the online
    network into the target network every N gradient steps;
 3. every ``validate_every`` episodes, roll out the greedy policy on the
-   held-out validation cases (:mod:`.validation`) and keep the best network.
+   held-out validation cases (:mod:`.validation`) and keep the best network (read out as
+   it is deployed, ``config.readout_width``; exploring, the agent acts on argmax Q).
 
 Everything random derives from the seed (network initialisation, initial
 errors, exploration, replay sampling), and torch runs on one thread, so a
@@ -191,7 +192,7 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
     buffer = ReplayBuffer(count, min(c.buffer_size, c.episodes * per_episode), size)
     validator = Validator(validation_cases(c.time_fraction, load.mass, c.duration), count,
                           load, c.env_options, c.smoothing, c.distance, c.control_step,
-                          c.settling_time)
+                          c.settling_time, c.readout_width)
     # The training case is logged (learning curves), never used to select.
     training_case = residual_map(c.duration, load, tuple(sorted(c.smoothing.items())),
                                  c.distance, c.control_step)
@@ -250,7 +251,8 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
                 best_score = np.where(improved, score, best_score)
                 for name, w in acting.items():
                     best[name][improved] = w[improved]
-                corrections = rollout(lambda o: greedy(acting, o[:, None, :])[:, 0], training_envs)
+                corrections = rollout(lambda o: greedy(acting, o[:, None, :], c.readout_width)[:, 0],
+                                      training_envs)
                 training = training_case(corrections) / training_case.solid
                 result.log.append({
                     "episode": episode + 1, "env_steps": (episode + 1) * c.envs * steps,

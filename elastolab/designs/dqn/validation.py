@@ -169,13 +169,16 @@ class Validator:
         The deployed smoothing (see :class:`ResidualMap`).
     distance, control_step, settling_time : float
         The training episode's settings.
+    readout_width : int
+        How the networks' actions are read (:func:`~elastolab.designs.dqn.policy.greedy`).
     """
 
     def __init__(self, cases, count: int, design_load: ElasticLoad, env_options: dict,
                  smoothing: dict, distance: float = PAPER.distance,
                  control_step: float = PAPER.control_step,
-                 settling_time: float = PAPER.settling_time):
+                 settling_time: float = PAPER.settling_time, readout_width: int = 1):
         self.cases = tuple(cases)
+        self.readout_width = readout_width
         self.envs = {t: VectorElasticHandling(count, design_load, t, distance, control_step,
                                               settling_time, **env_options)
                      for t in sorted({c.duration for c in self.cases})}
@@ -187,7 +190,8 @@ class Validator:
 
     def residuals(self, weights: dict) -> np.ndarray:
         """Residuals (cases, count) in m/s^2 of every network's greedy policy."""
-        return self.policy_residuals(lambda obs: greedy(weights, obs[:, None, :])[:, 0])
+        return self.policy_residuals(
+            lambda obs: greedy(weights, obs[:, None, :], self.readout_width)[:, 0])
 
     def policy_residuals(self, policy) -> np.ndarray:
         """Residuals (cases, count) in m/s^2 of ``policy``: observations (count, size) of the
