@@ -21,9 +21,9 @@ Run: ``.venv/bin/python benchmarks/train_dqn.py MODE [--seeds N] [--smoke]``, MO
   express, on the same Gymnasium environment (same random starts), side by
   side with elastolab's run on the same seeds, both without ``mirror`` (SB3
   learns only from the transitions it collects); both validated every
-  ``validate_every`` episodes on the same held-out cases.  Prints the wall time each needs to
-  reach the same validation score and the ratio.  SB3 2.9.2 uses the vanilla
-  target of eq. (5), not Double DQN's eq. (6).
+  ``validate_every`` episodes on the same held-out cases.  Prints the wall time
+  each needs to reach the same validation score and the ratio.  SB3 2.9.2 uses
+  the vanilla target of eq. (5), not Double DQN's eq. (6).
 * ``--ablation``: ``dqn_markov`` (or ``--method dqn``) with Table 1's replay
   buffer (1e6) against the recipe's (5,000), seeds trained together as one
   batched network; writes ``elastolab/data/<method>/buffer_ablation.json``.

@@ -80,7 +80,8 @@ class DQNConfig:
         check.integer_at_least("learning_starts", self.learning_starts, 0)
         check.integer_at_least("readout_width", self.readout_width, 1)
         if self.readout_width % 2 != 1:
-            raise ValueError(f"readout_width must be an odd integer >= 1; got {self.readout_width!r}")
+            raise ValueError(f"readout_width must be an odd integer >= 1; "
+                             f"got {self.readout_width!r}")
         check.integer_at_least("exploration_radius", self.exploration_radius, 1)
         check.positive("learning_rate", self.learning_rate)
         if self.final_learning_rate is not None:
@@ -162,11 +163,13 @@ DQN_MARKOV = DQN.replace(name="dqn_markov", observation="markov", time_fraction=
 """``dqn`` observing y_ref'' as well (a stated departure from eq. 17), with 1-step targets
 (no exploratory actions inside a target), exploration within 3 indices, 30 % of the time,
 no mirrored transitions, and the plain argmax as its greedy action (the readout over
-neighbouring actions that helps ``dqn`` has not been trained with for this agent).  ``dqn``'s starts, gamma, minibatch and episodes serve this
-agent too (five seeds each, ``benchmarks/train_dqn.py --goal --method dqn_markov --set ...``:
-against the earlier settings, starts of 2 mm and 0.05 m/s, gamma 0.8, minibatches of 128 and
-800 episodes, a higher training-case reduction and a smaller worst motion time); mirrored as
-well, the training case and 200 g got worse.  No start size makes its objective prefer a law
-stiff enough for its target (chapter 3)."""
+neighbouring actions that helps ``dqn`` has not been trained with for this agent).
+
+``dqn``'s starts, gamma, minibatch and episodes serve this agent too (five seeds each,
+``benchmarks/train_dqn.py --goal --method dqn_markov --set ...``: against the earlier
+settings, starts of 2 mm and 0.05 m/s, gamma 0.8, minibatches of 128 and 800 episodes, a
+higher training-case reduction and a smaller worst motion time); mirrored as well, the
+training case and 200 g got worse.  No start size makes its objective prefer a law stiff
+enough for its target (chapter 3)."""
 
 CONFIGS = {"table1": TABLE1, "dqn": DQN, "dqn_markov": DQN_MARKOV}

@@ -224,7 +224,8 @@ def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     >>> pairs.tolist(), bool(returns[1] > returns[0])    # feedback earns more than none
     ([[0.0, 0.06], [5.0, 0.06]], True)
     """
-    pairs, law, envs, starts = _training_episodes(feedforward, load, gains, rate_gains, duration, starts)
+    pairs, law, envs, starts = _training_episodes(feedforward, load, gains, rate_gains, duration,
+                                                  starts)
     returns = episode_return(law, envs, gamma, starts)
     return pairs, returns.reshape(len(pairs), -1).mean(axis=1)
 
@@ -244,7 +245,8 @@ def training_terms(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     >>> bool(terms[1, 2] > terms[0, 2])            # the stiffer law corrects more
     True
     """
-    pairs, law, envs, starts = _training_episodes(feedforward, load, gains, rate_gains, duration, starts)
+    pairs, law, envs, starts = _training_episodes(feedforward, load, gains, rate_gains, duration,
+                                                  starts)
     terms = episode_terms(law, envs, gamma, starts)
     return pairs, terms.reshape(len(pairs), -1, 3).mean(axis=1)
 

@@ -216,8 +216,6 @@ def episode_return(policy, envs: VectorElasticHandling, gamma: float = 1.0,
     >>> float(episode_return(still, envs)[0]) < float(episode_return(still, envs, 0.8)[0]) < 0.0
     True
     """
-    if not 0.0 <= gamma <= 1.0:
-        raise ValueError(f"gamma must be in [0, 1]; got {gamma!r}")
     return _episode(policy, envs, gamma, errors)[1]
 
 
@@ -250,13 +248,13 @@ def episode_terms(policy, envs: VectorElasticHandling, gamma: float = 1.0,
     >>> bool(terms[0, 2] == 0.0), bool(np.isclose(-terms.sum(), episode_return(still, envs)[0]))
     (True, True)
     """
-    if not 0.0 <= gamma <= 1.0:
-        raise ValueError(f"gamma must be in [0, 1]; got {gamma!r}")
     return _episode(policy, envs, gamma, errors)[2]
 
 
 def _episode(policy, envs: VectorElasticHandling, gamma: float = 1.0,
              errors=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    if not 0.0 <= gamma <= 1.0:
+        raise ValueError(f"gamma must be in [0, 1]; got {gamma!r}")
     obs = envs.reset(errors)
     actions, total, terms = [], np.zeros(envs.num_envs), np.zeros((envs.num_envs, 3))
     for k in range(envs.steps):
