@@ -155,8 +155,8 @@ transitions; every 5 episodes the greedy policy is scored on the held-out cases 
 :mod:`.validation` and the best network is delivered; validated and deployed, the greedy
 action is the argmax of Q averaged over 9 neighbouring actions (+-2.4 mm: small differences
 between neighbouring actions' values no longer move it; the width was picked among 1, 5, 9
-and 13 on two seeds' runs with the reported cases in view, and width 7 does worse); the
-smoothing keeps pins 0-2 and penalises jerk (1e-12 s^6, about 16 Hz)."""
+and 13 on two seeds' runs with the reported cases in view, and the results depend on it);
+the smoothing keeps pins 0-2 and penalises jerk (1e-12 s^6, about 16 Hz)."""
 
 DQN_MARKOV = DQN.replace(name="dqn_markov", observation="markov", time_fraction=0.2, n_step=1,
                          exploration_radius=3, exploration_min=0.3, zero_output=False, mirror=False,
