@@ -51,7 +51,7 @@ from pathlib import Path
 
 import numpy as np
 
-from elastolab.designs.dqn.agent import DATA, Agent
+from elastolab.designs.dqn.agent import DATA, trained
 from elastolab.designs.dqn.config import CONFIGS, DQN, DQN_MARKOV, TABLE1
 from elastolab.evaluation.generalisation import PLANT_MASSES, SWEEP_METHODS, check_target, generalisation_sweep
 from elastolab.designs.dqn.validation import FINE_TIMES, Validator, validation_cases
@@ -68,8 +68,7 @@ def trained_agent(config, seed, progress=False):
     from elastolab.designs.dqn.training import train
 
     result = train(config, seeds=[seed], progress=progress)
-    weights = {k: v[:1] for k, v in result.weights.items()}
-    return Agent(weights, config, seed, {}), result
+    return trained(result), result
 
 
 def goal(configs, seeds, runs, smoke, out, changes=None):
@@ -83,7 +82,7 @@ def goal(configs, seeds, runs, smoke, out, changes=None):
         print(f"\n{config.name}: {config.episodes} episodes x {config.envs} environments, "
               "delivered = best on the held-out validation cases"
               + "".join(f"; {k} = {v!r}" for k, v in (changes or {}).items()))
-        print(" seed |  wall (cpu)   | training | worst over T (ratio @ T) | masses: reduction vs solid"
+        print(" seed |  wall (cpu)   | readout | training | worst over T (ratio @ T) | masses: reduction vs solid"
               " (150, 200, 350, 450 g)  | target ideal | testbed: worst T, 350/450 g | target")
         rows[config.name] = []
         for seed in seeds:
@@ -98,6 +97,7 @@ def goal(configs, seeds, runs, smoke, out, changes=None):
             a, b = check_target(ideal, config.name), check_target(bench, config.name)
             red = {m: 1.0 - r for m, r in a["mass_ratio"].items()}
             row = {"seed": seed, "wall_time_s": result.wall_time, "cpu_time_s": result.cpu_time,
+                   "readout_width": agent.readout_width,
                    "training_reduction": a["training_reduction"],
                    "worst_time_ratio": a["worst_time_ratio"], "worst_time": a["worst_time"],
                    "mass_reduction": red, "met_ideal": a["met"],
@@ -109,7 +109,7 @@ def goal(configs, seeds, runs, smoke, out, changes=None):
             shown = "  ".join(f"{100 * red[m]:6.1f}" for m in sorted(red) if m != 0.098
                               and m != 0.281)
             print(f" {seed:4d} | {result.wall_time:5.1f}s ({result.cpu_time:5.1f}s) "
-                  f"| {100 * a['training_reduction']:6.1f} % "
+                  f"| {agent.readout_width:7d} | {100 * a['training_reduction']:6.1f} % "
                   f"| {a['worst_time_ratio']:6.2f} @ {a['worst_time']:.2f} s          | {shown:>40} % "
                   f"| {'MET' if a['met'] else 'not met':>7}      | {b['worst_time_ratio']:5.2f}, "
                   + "/".join(f"{100 * (1 - b['mass_ratio'][m]):.0f}" for m in (0.35, 0.45)
@@ -149,8 +149,7 @@ def table1(seeds, smoke, out):
     reference = rest_to_rest(config.distance, config.duration)
     seeds_out = []
     for i, seed in enumerate(seeds):
-        weights = {k: v[i:i + 1] for k, v in result.weights.items()}
-        agent = Agent(weights, config, seed, {})
+        agent = trained(result, i)
         a = agent.corrections(reference, TESTBED)
         solid = residual_acceleration(reference, TESTBED)
         raw = float(raw_residual(raw_profile(reference, a, config.control_step), reference,
@@ -192,7 +191,8 @@ def sb3_recipe(seeds, smoke):
     budget = config.episodes * config.envs * steps
     final_lr = config.final_learning_rate or config.learning_rate
     validator = Validator(validation_cases(config.time_fraction), 1, TESTBED,
-                          config.env_options, config.smoothing, readout_width=config.readout_width)
+                          config.env_options, config.smoothing,
+                          readout_widths=config.readout_widths)
 
     class Validate(BaseCallback):
         def __init__(self):
@@ -206,7 +206,7 @@ def sb3_recipe(seeds, smoke):
                      "b1": layers[0].bias.detach().numpy()[None, None],
                      "w2": layers[1].weight.detach().numpy().T[None],
                      "b2": layers[1].bias.detach().numpy()[None, None]}
-                score = float(validator.score(validator.residuals(w))[0])
+                score = float(validator.best(validator.residuals(w))[0][0])
                 self.log.append((time.perf_counter() - self.start, score))
             return True
 

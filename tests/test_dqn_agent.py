@@ -180,9 +180,12 @@ def test_delivered_network_is_the_best_on_the_validation_cases():
     from elastolab.designs.dqn.validation import Validator, validation_cases
 
     validator = Validator(validation_cases(), 1, el.TESTBED, DQN.env_options, DQN.smoothing,
-                          readout_width=DQN.readout_width)
-    rescored = validator.score(validator.residuals(result.weights))[0]
-    assert rescored == pytest.approx(min(scores), rel=1e-9)
+                          readout_widths=DQN.readout_widths)
+    per_width = validator.score(validator.residuals(result.weights))[0]
+    assert per_width.min() == pytest.approx(min(scores), rel=1e-9)
+    chosen = DQN.readout_widths[int(per_width.argmin())]
+    assert result.readout_widths == [chosen]
+    assert chosen in [e["readout_width"][0] for e in result.log]
 
 
 @pytest.mark.parametrize("width", [3, 9])
@@ -204,22 +207,31 @@ def test_readout_is_the_argmax_of_q_averaged_over_neighbouring_actions(width):
     assert not np.array_equal(expected, values.argmax(axis=-1))        # the readout matters here
 
 
-def test_training_validates_and_delivers_with_the_configs_readout():
-    from elastolab.designs.dqn.agent import Agent
+def test_validation_chooses_the_readout_width_with_the_network():
+    """Each width scored alone gives the per-width scores; the delivered agent reads out with
+    the width of the best, and that width changes its actions."""
+    from elastolab.designs.dqn.agent import Agent, trained
     from elastolab.designs.dqn.validation import Validator, validation_cases
 
-    config = DQN.replace(episodes=3, learning_starts=0, validate_every=1, envs=2, readout_width=9,
-                         deliver="last")
-    result = train(config, seeds=[0], progress=False)
-    scores = {width: Validator(validation_cases(), 1, el.TESTBED, config.env_options, config.smoothing,
-                               readout_width=width) for width in (1, 9)}
-    rescored = {w: v.score(v.residuals(result.weights))[0] for w, v in scores.items()}
-    assert rescored[9] == pytest.approx(result.log[-1]["validation_score"][0], rel=1e-9)
-    assert rescored[9] != pytest.approx(rescored[1], rel=1e-6)
-    agent = Agent(result.weights, config, 0, {})
+    config = DQN.replace(episodes=3, learning_starts=0, validate_every=1, envs=2,
+                         readout_widths=(1, 9), deliver="last")
+    result = train(config, seeds=[0, 1], progress=False)
+    together = Validator(validation_cases(), 2, el.TESTBED, config.env_options, config.smoothing,
+                         readout_widths=(1, 9))
+    scores = together.score(together.residuals(result.weights))            # (networks, widths)
+    for j, width in enumerate((1, 9)):
+        alone = Validator(validation_cases(), 2, el.TESTBED, config.env_options, config.smoothing,
+                          readout_widths=(width,))
+        np.testing.assert_allclose(alone.score(alone.residuals(result.weights))[:, 0],
+                                   scores[:, j], rtol=1e-12)
+    assert not np.allclose(scores[:, 0], scores[:, 1], rtol=1e-6)
+    np.testing.assert_allclose(result.log[-1]["validation_score"], scores.min(axis=1), rtol=1e-9)
+    assert result.readout_widths == [(1, 9)[j] for j in scores.argmin(axis=1)]
     reference = el.rest_to_rest(0.55, 0.4)
-    plain = Agent(result.weights, config.replace(readout_width=1), 0, {})
-    assert not np.array_equal(agent.corrections(reference, el.TESTBED), plain.corrections(reference, el.TESTBED))
+    wide = Agent(trained(result, 0).weights, config, 0, {}, readout_width=9)
+    plain = Agent(trained(result, 0).weights, config, 0, {}, readout_width=1)
+    assert not np.array_equal(wide.corrections(reference, el.TESTBED),
+                              plain.corrections(reference, el.TESTBED))
 
 
 def test_ctrl_c_returns_the_best_network_so_far(stop_training_after):
@@ -277,7 +289,8 @@ def test_jerk_penalty_trades_fit_for_jerk():
      (dict(loss="l1"), "loss"), (dict(observation="phase"), "observation"),
      (dict(initial_error=-1e-3), "initial_error"), (dict(jerk_weight=float("nan")), "jerk_weight"),
      (dict(deliver="best"), "deliver"), (dict(episodes=True), "episodes"),
-     (dict(readout_width=4), "readout_width"), (dict(readout_width=0), "readout_width")],
+     (dict(readout_widths=(1, 4)), "readout_widths"), (dict(readout_widths=()), "readout_widths"),
+     (dict(readout_widths=9), "readout_widths"), (dict(readout_widths=(True,)), "readout_widths")],
 )
 def test_bad_config_values_name_the_parameter(changes, name):
     with pytest.raises(ValueError, match=name):

@@ -21,7 +21,8 @@ def _result(config=TABLE1, seed=1, inputs=2):
     weights = {k: v.astype(np.float32) for k, v in weights.items()}
     log = [{"episode": 10, "validation_score": [2.0], "training_case_reduction": [0.5]},
            {"episode": 20, "validation_score": [1.5], "training_case_reduction": [0.7]}]
-    return TrainingResult(weights, config, [seed], log, wall_time=1.0)
+    return TrainingResult(weights, config, [seed], log, wall_time=1.0,
+                          readout_widths=[config.readout_widths[-1]])
 
 
 @pytest.fixture
@@ -35,11 +36,19 @@ def test_round_trip_with_plain_arrays(checkpoint):
     for name, value in original.weights.items():
         np.testing.assert_array_equal(agent.weights[name], value)
     assert agent.seed == 1 and agent.config == TABLE1 and agent.method == "dqn"
+    assert agent.readout_width == 1
     with np.load(checkpoint / WEIGHTS_FILE, allow_pickle=False) as archive:  # no pickle inside
         assert sorted(archive.files) == ["b1", "b2", "w1", "w2"]
     assert len(json.loads((checkpoint / LOG_FILE).read_text())) == 2
     info = json.loads((checkpoint / CONFIG_FILE).read_text())
     assert info["best_validation_score"] == 1.5 and len(info["weights_sha256"]) == 64
+
+
+def test_the_readout_width_validation_chose_is_kept(tmp_path):
+    from elastolab.designs.dqn.config import DQN
+
+    agent = load(save(_result(DQN), tmp_path / "d"))
+    assert agent.readout_width == DQN.readout_widths[-1] == 13 and agent.config == DQN
 
 
 def test_markov_agents_keep_their_observation(tmp_path):
@@ -99,8 +108,12 @@ def _rehash(directory):
     (_wrong_shapes, "2 inputs"),
     (lambda d: _edit_config(d, lambda i: i["config"].update(gamma=2.0)), "gamma"),
     (lambda d: _edit_config(d, lambda i: i["config"].update(colour="red")), "invalid"),
+    (lambda d: _edit_config(d, lambda i: i.pop("readout_width")), "no 'readout_width' key"),
+    (lambda d: _edit_config(d, lambda i: i.update(readout_width=9)),
+     r"readout_width must be one of the config's readout_widths \(1,\); got 9"),
 ], ids=["no-weights", "no-config", "no-seed", "no-hash", "bad-json", "json-list", "zeroed-bytes",
-        "swapped", "not-npz", "pickled", "wrong-shapes", "bad-gamma", "foreign-key"])
+        "swapped", "not-npz", "pickled", "wrong-shapes", "bad-gamma", "foreign-key", "no-width",
+        "foreign-width"])
 def test_damaged_or_foreign_checkpoints_raise_value_error_naming_the_file(checkpoint, damage,
                                                                           message):
     damage(checkpoint)

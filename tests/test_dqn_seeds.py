@@ -25,12 +25,14 @@ def test_shipped_goal_rows_are_five_seeds_judged_by_their_target(method):
         assert row["met_ideal"] == follows
         assert row["within_time"] == (row["wall_time_s"] <= 60.0)
         assert 0.0 < row["cpu_time_s"] <= row["wall_time_s"] * 1.05
+        assert row["readout_width"] in CONFIGS[method].readout_widths   # validation's choice
     medians = seed_medians(rows)
     assert medians["training_reduction"] == pytest.approx(np.median([r["training_reduction"] for r in rows]))
     assert medians["met"] <= min(medians["met_ideal"], medians["met_testbed"])
     # the rows are today's recipe: its seed 0 is the shipped agent, trained with CONFIGS[method]
     agent = shipped_agent(method)
     assert agent.config == CONFIGS[method] and agent.seed == 0
+    assert rows[0]["readout_width"] == agent.readout_width
     reference = el.rest_to_rest(0.55, 0.4)
     reduction = el.reduction(el.residual_acceleration(agent.design(reference, el.TESTBED), el.TESTBED),
                              el.residual_acceleration(reference, el.TESTBED))

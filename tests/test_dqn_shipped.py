@@ -60,9 +60,10 @@ def test_shipped_agent_was_selected_on_held_out_cases_only(method):
     assert set(VALIDATION_TIMES) <= {c.duration for c in cases}
     assert set(VALIDATION_MASSES) <= {c.mass for c in cases}
     validator = Validator(cases, 1, el.TESTBED, config.env_options, config.smoothing,
-                          readout_width=config.readout_width)
-    score = validator.score(validator.residuals(agent.weights))[0]
-    assert score == pytest.approx(agent.info["best_validation_score"], rel=1e-6)
+                          readout_widths=config.readout_widths)
+    scores = validator.score(validator.residuals(agent.weights))[0]
+    assert scores.min() == pytest.approx(agent.info["best_validation_score"], rel=1e-6)
+    assert agent.readout_width == config.readout_widths[int(scores.argmin())]
 
 
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])

@@ -56,7 +56,7 @@ def _train(args) -> dict:
     summary = {"out": str(directory), "method": config.name, "seed": args.seed,
                "wall_time_s": result.wall_time, "episodes": last["episode"],
                "best_validation_score": min(e["validation_score"][0] for e in result.log),
-               "interrupted": result.interrupted}
+               "readout_width": result.readout_widths[0], "interrupted": result.interrupted}
     if result.interrupted:
         print(f"interrupted after {last['episode']} episodes: saved the best validated network "
               f"so far with its log to {directory}", file=sys.stderr)
@@ -67,5 +67,6 @@ def _train(args) -> dict:
 def _print(result: dict) -> None:
     print(f"trained {result['method']} seed {result['seed']} for {result['episodes']} episodes "
           f"in {result['wall_time_s']:.1f} s: best validation score "
-          f"{result['best_validation_score']:.3f} (< 1 meets the target on every held-out case); "
+          f"{result['best_validation_score']:.3f} (< 1 meets the target on every held-out case), "
+          f"read out over {result['readout_width']} neighbouring action(s); "
           f"written to {result['out']}")

@@ -6,8 +6,8 @@ A checkpoint is a directory with
   ``b1`` (1, 1, 48), ``w2`` (1, 48, 101), ``b2`` (1, 1, 101), read with
   ``numpy.load(..., allow_pickle=False)``: no pickled code can run;
 * ``config.json`` -- the :class:`~elastolab.designs.dqn.config.DQNConfig`, the seed,
-  the sha256 of ``weights.npz`` (checked on every load), the training wall
-  time and how the network was chosen;
+  the sha256 of ``weights.npz`` (checked on every load), the readout width that
+  validation chose, the training wall time and how the network was chosen;
 * ``training_log.json`` -- one entry per validation during training.
 
 Loading and deploying an agent needs numpy only: the greedy policy is two
@@ -34,11 +34,11 @@ from .policy import PARAMETERS, checked_weights, greedy
 from .smoothing import raw_profile, smooth_corrections
 from .vector_env import VectorElasticHandling, episode_return, rollout, start_states
 
-__all__ = ["Agent", "METHOD_OBSERVATIONS", "DATA", "SHIPPED", "save", "load", "shipped_agent", "agent_for",
-           "WEIGHTS_FILE", "CONFIG_FILE", "LOG_FILE"]
+__all__ = ["Agent", "METHOD_OBSERVATIONS", "DATA", "SHIPPED", "trained", "save", "load",
+           "shipped_agent", "agent_for", "WEIGHTS_FILE", "CONFIG_FILE", "LOG_FILE"]
 
 WEIGHTS_FILE, CONFIG_FILE, LOG_FILE = "weights.npz", "config.json", "training_log.json"
-FORMAT = "elastolab-dqn-checkpoint-1"
+FORMAT = "elastolab-dqn-checkpoint-2"
 
 METHOD_OBSERVATIONS = {"dqn": "error", "dqn_markov": "markov"}
 """The observation each design method's agent uses."""
@@ -55,6 +55,9 @@ SHIPPED = {method: DATA[method] / "agent" for method in METHOD_OBSERVATIONS}
 class Agent:
     """A greedy Double DQN policy with the settings it was trained with.
 
+    ``readout_width``: the greedy action is the argmax of Q averaged over that many
+    neighbouring actions (1: argmax Q; :func:`~elastolab.designs.dqn.policy.greedy`).
+
     Examples
     --------
     >>> from elastolab import rest_to_rest, TESTBED
@@ -67,6 +70,7 @@ class Agent:
     config: DQNConfig
     seed: int
     info: dict
+    readout_width: int = 1
 
     @property
     def method(self) -> str:
@@ -95,7 +99,7 @@ class Agent:
         return float(episode_return(self._policy, envs, gamma, starts).mean())
 
     def _policy(self, obs: np.ndarray) -> np.ndarray:
-        return greedy(self.weights, obs[:, None, :], self.config.readout_width)[:, 0]
+        return greedy(self.weights, obs[:, None, :], self.readout_width)[:, 0]
 
     def _episode(self, reference: Trajectory, load: ElasticLoad,
                  copies: int = 1) -> VectorElasticHandling:
@@ -112,6 +116,14 @@ class Agent:
         """The smoothed degree-19 TCP profile for ``reference`` designed with ``load``."""
         return smooth_corrections(reference, self.corrections(reference, load),
                                   self.config.control_step, **self.config.smoothing)[0]
+
+
+def trained(result, index: int = 0) -> Agent:
+    """Network ``index`` of a :class:`~elastolab.designs.dqn.training.TrainingResult` as an
+    :class:`Agent`, read out as validation chose."""
+    weights = {name: w[index:index + 1] for name, w in result.weights.items()}
+    return Agent(weights, result.config, int(result.seeds[index]), {},
+                 int(result.readout_widths[index]))
 
 
 def save(result, directory, index: int = 0, force: bool = False) -> Path:
@@ -132,6 +144,7 @@ def save(result, directory, index: int = 0, force: bool = False) -> Path:
             "format": FORMAT, "config": dataclasses.asdict(result.config),
             "seed": int(result.seeds[index]),
             "weights_sha256": _sha256(staging / WEIGHTS_FILE),
+            "readout_width": int(result.readout_widths[index]),
             "training_wall_time_s": result.wall_time, "training_cpu_time_s": result.cpu_time,
             "interrupted": result.interrupted,
             "episodes_trained": log[-1]["episode"] if log else 0,
@@ -169,7 +182,7 @@ def load(directory) -> Agent:
                          f"{error}") from None
     if not isinstance(info, dict):
         raise ValueError(f"checkpoint config {str(config_file)!r} must hold a JSON object")
-    for key in ("seed", "config", "weights_sha256"):
+    for key in ("seed", "config", "weights_sha256", "readout_width"):
         if key not in info:
             raise ValueError(f"checkpoint config {str(config_file)!r} has no {key!r} key")
     digest = _sha256(weights_file)
@@ -187,6 +200,10 @@ def load(directory) -> Agent:
     try:
         config = DQNConfig(**info["config"])
         seed = int(info["seed"])
+        width = info["readout_width"]
+        if width not in config.readout_widths or isinstance(width, bool):
+            raise ValueError(f"readout_width must be one of the config's readout_widths "
+                             f"{config.readout_widths}; got {width!r}")
     except (TypeError, ValueError) as error:
         raise ValueError(f"checkpoint config {str(config_file)!r} is invalid: {error}") from None
     inputs = VectorElasticHandling(1, **config.env_options).observation_size
@@ -194,7 +211,7 @@ def load(directory) -> Agent:
         raise ValueError(f"checkpoint weights {str(weights_file)!r} must hold one network with "
                          f"{inputs} inputs (observation {config.observation!r}); got w1 of "
                          f"shape {weights['w1'].shape}")
-    return Agent(weights, config, seed, info)
+    return Agent(weights, config, seed, info, int(width))
 
 
 @functools.lru_cache(maxsize=None)

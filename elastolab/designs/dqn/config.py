@@ -58,8 +58,9 @@ class DQNConfig:
     deliver: str = "last"                # "last" network or "validated" (best held-out score)
     time_fraction: float = 1.0           # validation allowance at the held-out motion times
     jerk_weight: float = 0.0             # smoothing: weight of int (P''')^2 in s^6
-    readout_width: int = 1               # validated and deployed action: argmax of Q averaged over
-                                         # this many neighbouring actions (odd; 1: argmax Q)
+    readout_widths: tuple = (1,)         # validated and deployed action: argmax of Q averaged over
+                                         # w neighbouring actions (odd; 1: argmax Q), w one of these,
+                                         # chosen with the network on the validation cases
     duration: float = PAPER.duration     # motion time T of the training reference
     distance: float = PAPER.distance
     control_step: float = PAPER.control_step
@@ -78,10 +79,13 @@ class DQNConfig:
                      "updates_per_step", "n_step", "validate_every"):
             check.integer_at_least(name, getattr(self, name), 1)
         check.integer_at_least("learning_starts", self.learning_starts, 0)
-        check.integer_at_least("readout_width", self.readout_width, 1)
-        if self.readout_width % 2 != 1:
-            raise ValueError(f"readout_width must be an odd integer >= 1; "
-                             f"got {self.readout_width!r}")
+        widths = self.readout_widths
+        if (not isinstance(widths, (tuple, list)) or not widths
+                or any(isinstance(w, bool) or not isinstance(w, int) or w < 1 or w % 2 != 1
+                       for w in widths)):
+            raise ValueError(f"readout_widths must be a non-empty sequence of odd integers >= 1; "
+                             f"got {widths!r}")
+        object.__setattr__(self, "readout_widths", tuple(widths))
         check.integer_at_least("exploration_radius", self.exploration_radius, 1)
         check.positive("learning_rate", self.learning_rate)
         if self.final_learning_rate is not None:
@@ -139,7 +143,7 @@ DQN = DQNConfig(
     batch_size=256, n_step=3, exploration_decay=0.01, exploration_min=0.5, exploration_radius=2,
     envs=8, target_update=100, validate_every=5, deliver="validated", buffer_size=5000,
     initial_error=0.0005, initial_rate=0.0125, mirror=True, zero_output=True, jerk_weight=1e-12,
-    readout_width=9,
+    readout_widths=(1, 3, 5, 7, 9, 11, 13),
 )
 """The paper's agent (eq. 17 state, eq. 18 reward, 101 actions, 2-48-101, eq. 6 target).
 
@@ -152,19 +156,20 @@ jitters the greedy action by up to 2 indices (1.2 mm) half of the time, so the n
 actions' values are learned; the output layer starts at zero; gamma 0.9 with 3-step
 returns, minibatches of 256, 8 episodes in lock step, a replay memory of 5,000
 transitions; every 5 episodes the greedy policy is scored on the held-out cases of
-:mod:`.validation` and the best network is delivered; validated and deployed, the greedy
-action is the argmax of Q averaged over 9 neighbouring actions (+-2.4 mm: small differences
-between neighbouring actions' values no longer move it; the width was picked among 1, 5, 9
-and 13 on two seeds' runs with the reported cases in view, and the results depend on it);
-the smoothing keeps pins 0-2 and penalises jerk (1e-12 s^6, about 16 Hz)."""
+:mod:`.validation`, each network read out seven ways, and the best network with its
+readout is delivered: the greedy action is the argmax of Q averaged over w neighbouring
+actions, w = 1 (argmax Q), 3, ..., 13 (up to +-3.6 mm; small differences between
+neighbouring actions' values no longer move it), w chosen with the network, on the
+validation cases alone; the smoothing keeps pins 0-2 and penalises jerk (1e-12 s^6,
+about 16 Hz)."""
 
 DQN_MARKOV = DQN.replace(name="dqn_markov", observation="markov", time_fraction=0.2, n_step=1,
                          exploration_radius=3, exploration_min=0.3, zero_output=False, mirror=False,
-                         readout_width=1)
+                         readout_widths=(1,))
 """``dqn`` observing y_ref'' as well (a stated departure from eq. 17), with 1-step targets
 (no exploratory actions inside a target), exploration within 3 indices, 30 % of the time,
-no mirrored transitions, and the plain argmax as its greedy action (the readout over
-neighbouring actions that helps ``dqn`` has not been trained with for this agent).
+no mirrored transitions, and the plain argmax as its only readout (validation choosing among
+averages over neighbouring actions, as ``dqn``'s does, has not been measured for this agent).
 
 ``dqn``'s starts, gamma, minibatch and episodes serve this agent too (five seeds each,
 ``benchmarks/train_dqn.py --goal --method dqn_markov --set ...``: against the earlier

@@ -11,9 +11,12 @@ seed): ``w1`` (count, inputs, 48), ``b1`` (count, 1, 48), ``w2`` (count, 48, 101
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
-__all__ = ["HIDDEN", "PARAMETERS", "q_values", "neighbour_mean", "greedy", "checked_weights"]
+__all__ = ["HIDDEN", "PARAMETERS", "q_values", "neighbour_mean", "averaging_matrix", "greedy",
+           "checked_weights"]
 
 HIDDEN = 48
 """Neurons of the hidden layer."""
@@ -37,32 +40,67 @@ def q_values(weights: dict, obs: np.ndarray) -> np.ndarray:
     return hidden @ weights["w2"] + weights["b2"]
 
 
-def neighbour_mean(q: np.ndarray, width: int) -> np.ndarray:
+def neighbour_mean(q: np.ndarray, width) -> np.ndarray:
     """``q`` averaged over ``width`` (odd) neighbouring actions along its last axis, the values of
-    the first and last action repeated beyond the ends (shape unchanged).
+    the first and last action repeated beyond the ends (shape and dtype unchanged).
+
+    The average is linear in ``q``: one product with :func:`averaging_matrix`.  ``width``
+    is one odd integer, or a tuple of them, one per network, for ``q`` of shape
+    (count, batch, actions).
 
     Examples
     --------
     >>> neighbour_mean(np.array([0.0, 3.0, 0.0, 0.0]), 3).tolist()
     [1.0, 1.0, 1.0, 0.0]
     """
-    half = width // 2
-    padded = np.concatenate([np.repeat(q[..., :1], half, axis=-1), q,
-                             np.repeat(q[..., -1:], half, axis=-1)], axis=-1)
-    total = np.cumsum(padded, axis=-1)
-    total = np.concatenate([np.zeros_like(total[..., :1]), total], axis=-1)
-    return (total[..., width:] - total[..., :-width]) / width
+    q = np.asarray(q)
+    if isinstance(width, (int, np.integer)):
+        return q @ averaging_matrix((int(width),), q.shape[-1], q.dtype.str)[0]
+    return q @ averaging_matrix(tuple(width), q.shape[-1], q.dtype.str)
 
 
-def greedy(weights: dict, obs: np.ndarray, readout_width: int = 1) -> np.ndarray:
+@functools.lru_cache(maxsize=64)
+def averaging_matrix(widths: tuple, actions: int, dtype: str = "<f8") -> np.ndarray:
+    """M (len(widths), actions, actions) with ``q @ M[i]`` the average of ``q`` over
+    ``widths[i]`` neighbouring actions, the end values repeated (read-only, cached).
+
+    Examples
+    --------
+    >>> averaging_matrix((3,), 3)[0] * 3
+    array([[2., 1., 0.],
+           [1., 1., 1.],
+           [0., 1., 2.]])
+    """
+    matrix = np.zeros((len(widths), actions, actions))
+    for i, width in enumerate(widths):
+        if width < 1 or width % 2 != 1:
+            raise ValueError(f"readout width must be an odd integer >= 1; got {width!r}")
+        for offset in range(-(width // 2), width // 2 + 1):  # output a reads q[clip(a + offset)]
+            source = np.clip(np.arange(actions) + offset, 0, actions - 1)
+            np.add.at(matrix[i], (source, np.arange(actions)), 1.0 / width)
+    matrix = matrix.astype(dtype)
+    matrix.setflags(write=False)
+    return matrix
+
+
+def greedy(weights: dict, obs: np.ndarray, readout_width=1) -> np.ndarray:
     """argmax_a Q(s, a) for observations (count, batch, inputs): action indices (count, batch).
 
     With ``readout_width`` > 1 (odd), the argmax of Q averaged over that many neighbouring
     actions (:func:`neighbour_mean`): a reading of the network that small differences between
-    neighbouring actions' values do not move.
+    neighbouring actions' values do not move.  One width for every network, or a tuple of
+    ``count`` widths, one per network.
+
+    Examples
+    --------
+    >>> w = {"w1": np.zeros((2, 1, 1)), "b1": np.ones((2, 1, 1)),
+    ...      "w2": np.array([[[0.0, 3.0, 0.0, 0.0, 2.0, 2.0, 2.0, 0.0]]] * 2),
+    ...      "b2": np.zeros((2, 1, 8))}
+    >>> greedy(w, np.zeros((2, 1, 1)), readout_width=(1, 3)).tolist()  # 3: the broad top wins
+    [[1], [5]]
     """
     q = q_values(weights, obs)
-    if readout_width > 1:
+    if (readout_width if isinstance(readout_width, (int, np.integer)) else max(readout_width)) > 1:
         q = neighbour_mean(q, readout_width)
     return q.argmax(axis=-1)
 

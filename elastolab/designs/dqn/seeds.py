@@ -21,8 +21,8 @@ __all__ = ["GOAL_FILES", "load_goal_seeds", "seed_medians"]
 GOAL_FILES = {method: DATA[method] / "goal_seeds.json" for method in DATA}
 """Where the shipped per-seed results live, by method."""
 
-_NUMBERS = ("seed", "wall_time_s", "cpu_time_s", "training_reduction", "worst_time_ratio",
-            "worst_time", "testbed_worst_time_ratio")
+_NUMBERS = ("seed", "wall_time_s", "cpu_time_s", "readout_width", "training_reduction",
+            "worst_time_ratio", "worst_time", "testbed_worst_time_ratio")
 _FLAGS = ("met_ideal", "met_testbed", "within_time")
 _MASSES = ("mass_reduction", "testbed_mass_reduction")
 
@@ -70,7 +70,8 @@ def seed_medians(rows) -> dict:
 
     Examples
     --------
-    >>> row = {"seed": 0, "wall_time_s": 30.0, "cpu_time_s": 30.0, "training_reduction": 0.9,
+    >>> row = {"seed": 0, "wall_time_s": 30.0, "cpu_time_s": 30.0, "readout_width": 1,
+    ...        "training_reduction": 0.9,
     ...        "worst_time_ratio": 2.0, "worst_time": 0.5, "testbed_worst_time_ratio": 1.5,
     ...        "met_ideal": False, "met_testbed": False, "within_time": True,
     ...        "mass_reduction": {0.35: 0.5}, "testbed_mass_reduction": {0.35: 0.4}}

@@ -10,8 +10,9 @@ batched :class:`~elastolab.designs.dqn.network.QNetwork`:
    Double DQN target of eq. (6), with ``torch.optim.Adam``; copy the online
    network into the target network every N gradient steps;
 3. every ``validate_every`` episodes, roll out the greedy policy on the
-   held-out validation cases (:mod:`.validation`) and keep the best network (read out as
-   it is deployed, ``config.readout_width``; exploring, the agent acts on argmax Q).
+   held-out validation cases (:mod:`.validation`), read out with each of
+   ``config.readout_widths``, and keep the best network with its readout (exploring, the
+   agent acts on argmax Q).
 
 Everything random derives from the seed (network initialisation, initial
 errors, exploration, replay sampling), and torch runs on one thread, so a
@@ -120,7 +121,8 @@ def td_loss(online: QNetwork, target: QNetwork, batch, loss: str = "mse") -> tor
 
 @dataclass
 class TrainingResult:
-    """Delivered weights (numpy, one network per seed), the config, the seeds and the log."""
+    """Delivered weights (numpy, one network per seed) with their readout widths, the config,
+    the seeds and the log."""
 
     weights: dict
     config: DQNConfig
@@ -129,6 +131,7 @@ class TrainingResult:
     wall_time: float = 0.0   # s, from the start of the training loop
     cpu_time: float = 0.0    # s of processor time of this process over the same span
     interrupted: bool = False
+    readout_widths: list = field(default_factory=list)   # one per seed, chosen by validation
 
 
 def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
@@ -156,7 +159,9 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
     -------
     TrainingResult
         With ``config.deliver == "validated"`` the network of the best
-        validation score, else the last.  Ctrl-C (KeyboardInterrupt) stops
+        validation score, with the readout width that scored it
+        (``readout_widths``), else the last network, with the width its last
+        validation chose.  Ctrl-C (KeyboardInterrupt) stops
         training and returns what was reached, ``interrupted=True``.
 
     Examples
@@ -192,7 +197,7 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
     buffer = ReplayBuffer(count, min(c.buffer_size, c.episodes * per_episode), size)
     validator = Validator(validation_cases(c.time_fraction, load.mass, c.duration), count,
                           load, c.env_options, c.smoothing, c.distance, c.control_step,
-                          c.settling_time, c.readout_width)
+                          c.settling_time, c.readout_widths)
     # The training case is logged (learning curves), never used to select.
     training_case = residual_map(c.duration, load, tuple(sorted(c.smoothing.items())),
                                  c.distance, c.control_step)
@@ -200,6 +205,7 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
                                           c.settling_time, **c.env_options)
     best_score = np.full(count, np.inf)
     best = {name: w.copy() for name, w in acting.items()}
+    best_width = np.full(count, c.readout_widths[0])
     result = TrainingResult(best, config, seeds)
     gradient_steps = 0
     start, cpu_start = time.perf_counter(), time.process_time()
@@ -245,21 +251,22 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
 
             # 3. Validate the greedy policy on the held-out cases; keep the best network.
             if (episode + 1) % c.validate_every == 0 or episode + 1 == c.episodes:
-                residuals = validator.residuals(acting)
-                score = validator.score(residuals)
+                score, width, residuals = validator.best(validator.residuals(acting))
                 improved = score < best_score
                 best_score = np.where(improved, score, best_score)
+                best_width = np.where(improved, width, best_width)
                 for name, w in acting.items():
                     best[name][improved] = w[improved]
-                corrections = rollout(lambda o: greedy(acting, o[:, None, :], c.readout_width)[:, 0],
+                corrections = rollout(lambda o: greedy(acting, o[:, None, :], tuple(width))[:, 0],
                                       training_envs)
                 training = training_case(corrections) / training_case.solid
                 result.log.append({
                     "episode": episode + 1, "env_steps": (episode + 1) * c.envs * steps,
                     "gradient_steps": gradient_steps, "wall_time": time.perf_counter() - start,
                     "epsilon": epsilon, "return": rew_seq.sum(axis=-1).mean(axis=-1).tolist(),
-                    "validation_score": score.tolist(), "best_validation_score":
-                        best_score.tolist(), "validation_residuals": residuals.T.tolist(),
+                    "validation_score": score.tolist(), "readout_width": width.tolist(),
+                    "best_validation_score": best_score.tolist(),
+                    "validation_residuals": residuals.T.tolist(),
                     "training_case_reduction": (1.0 - training).tolist(),
                 })
                 bar.set_postfix(score=f"{np.median(score):.2f}",
@@ -268,8 +275,10 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
         result.interrupted = True
     finally:
         bar.close()
+    result.readout_widths = [int(w) for w in best_width]
     if c.deliver == "last" or not result.log:
         result.weights = {name: w.copy() for name, w in acting.items()}
+        result.readout_widths = [int(w) for w in (width if result.log else best_width)]
     result.wall_time = time.perf_counter() - start
     result.cpu_time = time.process_time() - cpu_start
     return result

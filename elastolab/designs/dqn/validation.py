@@ -154,6 +154,9 @@ def residual_map(duration: float, plant: ElasticLoad, smoothing: tuple = (),
 class Validator:
     """Greedy rollouts of ``count`` networks on the validation cases, and their score.
 
+    Every network is rolled out once per readout width (:func:`~elastolab.designs.dqn.policy.greedy`),
+    so validation chooses a network and its readout together.
+
     Parameters
     ----------
     cases : sequence of Case
@@ -169,17 +172,18 @@ class Validator:
         The deployed smoothing (see :class:`ResidualMap`).
     distance, control_step, settling_time : float
         The training episode's settings.
-    readout_width : int
-        How the networks' actions are read (:func:`~elastolab.designs.dqn.policy.greedy`).
+    readout_widths : sequence of int
+        The readouts every network is validated with (odd widths, 1: argmax Q).
     """
 
     def __init__(self, cases, count: int, design_load: ElasticLoad, env_options: dict,
                  smoothing: dict, distance: float = PAPER.distance,
                  control_step: float = PAPER.control_step,
-                 settling_time: float = PAPER.settling_time, readout_width: int = 1):
+                 settling_time: float = PAPER.settling_time, readout_widths=(1,)):
         self.cases = tuple(cases)
-        self.readout_width = readout_width
-        self.envs = {t: VectorElasticHandling(count, design_load, t, distance, control_step,
+        self.count, self.readout_widths = count, tuple(readout_widths)
+        copies = count * len(self.readout_widths)  # network i, width j: copy i * widths + j
+        self.envs = {t: VectorElasticHandling(copies, design_load, t, distance, control_step,
                                               settling_time, **env_options)
                      for t in sorted({c.duration for c in self.cases})}
         settings = tuple(sorted(smoothing.items()))
@@ -189,16 +193,32 @@ class Validator:
                                    for c, m in zip(self.cases, self.maps)])
 
     def residuals(self, weights: dict) -> np.ndarray:
-        """Residuals (cases, count) in m/s^2 of every network's greedy policy."""
-        return self.policy_residuals(
-            lambda obs: greedy(weights, obs[:, None, :], self.readout_width)[:, 0])
+        """Residuals (cases, count, widths) in m/s^2 of every network's greedy policy, read
+        out with every width."""
+        widths = len(self.readout_widths)
+        copies = {name: np.repeat(w, widths, axis=0) for name, w in weights.items()}
+        readouts = self.readout_widths * self.count   # copy i * widths + j reads with width j
+        residuals = self.policy_residuals(
+            lambda obs: greedy(copies, obs[:, None, :], readouts)[:, 0])
+        return residuals.reshape(len(self.cases), self.count, widths)
 
     def policy_residuals(self, policy) -> np.ndarray:
-        """Residuals (cases, count) in m/s^2 of ``policy``: observations (count, size) of the
-        ``count`` environment copies to their action indices (count,)."""
+        """Residuals (cases, copies) in m/s^2 of ``policy``: observations (copies, size) of the
+        environment copies (``count`` x widths) to their action indices (copies,)."""
         corrections = {t: rollout(policy, envs) for t, envs in self.envs.items()}
         return np.array([m(corrections[c.duration]) for c, m in zip(self.cases, self.maps)])
 
     def score(self, residuals: np.ndarray) -> np.ndarray:
-        """Worst residual / allowance over the cases, per network (lower is better, < 1 meets)."""
-        return (residuals / self.allowance[:, None]).max(axis=0)
+        """Worst residual / allowance over the cases (the first axis), per network and width
+        (lower is better, < 1 meets)."""
+        allowance = self.allowance.reshape((-1,) + (1,) * (residuals.ndim - 1))
+        return (residuals / allowance).max(axis=0)
+
+    def best(self, residuals: np.ndarray):
+        """Per network: the best score over the widths, the width that scores it, and the
+        residuals (cases, count) read out with that width (on a tie, the width listed first)."""
+        scores = self.score(residuals)
+        choice = scores.argmin(axis=1)
+        rows = np.arange(self.count)
+        return (scores[rows, choice], np.asarray(self.readout_widths)[choice],
+                residuals[:, rows, choice])
