@@ -27,6 +27,11 @@ Run: ``.venv/bin/python benchmarks/train_dqn.py MODE [--seeds N] [--smoke]``, MO
 * ``--ablation``: ``dqn_markov`` (or ``--method dqn``) with Table 1's replay
   buffer (1e6) against the recipe's (5,000), seeds trained together as one
   batched network; writes ``elastolab/data/<method>/buffer_ablation.json``.
+* ``--selection``: ``dqn`` on seeds 0..4, every validated network kept, and every
+  (network, readout width) pair scored on validation's cases and on the reported ones
+  (ideal plant): how many pairs meet the whole target, and where validation ranks them;
+  writes ``elastolab/data/dqn/selection.json`` for chapter 3
+  (:mod:`elastolab.evaluation.selection`).
 * ``--threads``: one gradient step with torch on 1 and on 2 threads.
 * ``--sweep``: the shipped agents, FBC, FBC damping, the linear feedback and
   solid over every reported motion time and mass, on the ideal plant and on
@@ -298,6 +303,32 @@ def threads(smoke):
                   f"{1e6 * (time.perf_counter() - began) / n:6.0f} us a step")
 
 
+def selection(seeds, smoke, out):
+    from elastolab.designs.dqn.training import train
+    from elastolab.evaluation.selection import selection_study
+
+    config = DQN if not smoke else DQN.replace(episodes=4, learning_starts=0, validate_every=2,
+                                               envs=2)
+    times = FINE_TIMES if not smoke else (0.4, 0.6)
+    print(f"\nselection: {config.name}, every validated network x readout widths "
+          f"{config.readout_widths}, on validation's cases and the reported ones (ideal plant)")
+    print(" seed | pairs | meeting the target (networks) | validation's choice: meets, worst T"
+          " | validation's rank of the best pair that meets")
+    rows = []
+    for seed in seeds:
+        kept = []
+        train(config, seeds=[seed], progress=False, on_validation=kept.append)
+        networks = {name: np.concatenate([k[name] for k in kept]) for name in kept[0]}
+        row = selection_study(networks, config, times, seed)
+        rows.append(row)
+        print(f" {seed:4d} | {row['pairs']:5d} | {row['meeting']:5d} ({row['networks_meeting']:3d})"
+              f"                  | {'yes' if row['picked_meets'] else 'no':>3}, "
+              f"{row['picked_worst_time_ratio']:.2f}                 | {row['best_rank_meeting']}")
+    path = Path(out) / "selection.json"
+    path.write_text(json.dumps(rows, indent=1) + "\n")
+    print(f"written to {path}")
+
+
 def sweep(runs, smoke, out):
     times = FINE_TIMES if not smoke else (0.4, 0.6)
     masses = PLANT_MASSES if not smoke else (0.2, 0.45)
@@ -319,7 +350,7 @@ def sweep(runs, smoke, out):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for mode in ("goal", "table1", "sb3-recipe", "ablation", "threads", "sweep"):
+    for mode in ("goal", "table1", "sb3-recipe", "ablation", "threads", "sweep", "selection"):
         parser.add_argument(f"--{mode}", action="store_true")
     parser.add_argument("--seeds", type=int, default=None, help="number of seeds (from 0)")
     parser.add_argument("--runs", type=int, default=10, help="testbed runs a case (--goal)")
@@ -342,11 +373,11 @@ def main(argv=None):
             changes[field] = json.loads(value)
         except json.JSONDecodeError:
             changes[field] = value
-    modes = [m for m in ("goal", "table1", "sb3_recipe", "ablation", "threads", "sweep")
-             if getattr(args, m)]
+    modes = [m for m in ("goal", "table1", "sb3_recipe", "ablation", "threads", "sweep",
+                         "selection") if getattr(args, m)]
     if not modes:
         parser.error("choose at least one of --goal, --table1, --sb3-recipe, --ablation, "
-                     "--threads, --sweep")
+                     "--threads, --sweep, --selection")
     if changes and "goal" not in modes:
         parser.error("--set changes the configs of --goal only")
     try:
@@ -374,6 +405,8 @@ def main(argv=None):
         threads(args.smoke)
     if "sweep" in modes:
         sweep(runs, args.smoke, outputs["table1"])
+    if "selection" in modes:
+        selection(range(count or 5), args.smoke, outputs["table1"])
     print(f"load average after: {load_average()}")
     if scratch:
         scratch.cleanup()

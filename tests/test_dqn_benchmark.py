@@ -15,6 +15,7 @@ MODES = {  # mode: what its output must say
     "--threads": ["gradient step"],
     "--sweep": ["generalisation_ideal"],
     "--sb3-recipe": ["SB3 / elastolab wall time"],
+    "--selection": ["validation's rank of the best pair", "selection.json"],
 }
 
 

@@ -135,7 +135,7 @@ class TrainingResult:
 
 
 def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
-          load: ElasticLoad = TESTBED) -> TrainingResult:
+          load: ElasticLoad = TESTBED, on_validation=None) -> TrainingResult:
     """Train one Double DQN per seed (all seeds as one batched network).
 
     Parameters
@@ -154,6 +154,9 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
         Show a tqdm progress bar on stderr.
     load : ElasticLoad
         The simulated load (the design load).
+    on_validation : callable, optional
+        Called after every validation with a copy of the networks just validated (a dict of
+        numpy arrays, one network per seed): to study the choice (:mod:`elastolab.evaluation.selection`).
 
     Returns
     -------
@@ -269,6 +272,8 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
                     "validation_residuals": residuals.T.tolist(),
                     "training_case_reduction": (1.0 - training).tolist(),
                 })
+                if on_validation is not None:
+                    on_validation({name: w.copy() for name, w in acting.items()})
                 bar.set_postfix(score=f"{np.median(score):.2f}",
                                 best=f"{np.median(best_score):.2f}")
     except KeyboardInterrupt:

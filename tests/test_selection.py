@@ -1,0 +1,63 @@
+"""The study of the choice of network (evaluation/selection.py) and its shipped output."""
+
+import json
+
+import numpy as np
+import pytest
+
+from elastolab.designs.dqn.agent import shipped_agent
+from elastolab.designs.dqn.seeds import GOAL_FILES, load_goal_seeds
+from elastolab.evaluation.selection import SELECTION_FILE, load_selection, selection_study
+
+
+def test_the_study_finds_validations_choice_and_scores_it_as_the_exact_sweep_does():
+    """The shipped network twice, read out two ways: validation's choice is the shipped
+    readout, and its worst motion time is the goal row's (exact simulation, to 1e-3)."""
+    agent = shipped_agent("dqn")
+    networks = {name: np.concatenate([w, w]) for name, w in agent.weights.items()}
+    config = agent.config.replace(readout_widths=(1, agent.readout_width))
+    row = selection_study(networks, config)
+    goal = load_goal_seeds(GOAL_FILES["dqn"])[0]
+    assert row["pairs"] == 4 and row["meeting"] % 2 == 0                 # the two copies agree
+    assert row["networks_meeting"] == (2 if row["meeting"] else 0)
+    assert row["picked_worst_time_ratio"] == pytest.approx(goal["worst_time_ratio"], rel=1e-3)
+    assert row["picked_meets"] == goal["met_ideal"]
+    assert (row["best_rank_meeting"] is None) == (row["meeting"] == 0)
+
+
+def test_the_study_needs_the_training_case_first():
+    agent = shipped_agent("dqn")
+    with pytest.raises(ValueError, match="times must start with the training case 0.4 s"):
+        selection_study(agent.weights, agent.config, times=(0.5, 0.6))
+
+
+def test_the_shipped_study_agrees_with_the_goal_rows():
+    """Validation's choice in the study is the delivered agent of the goal run, seed by seed."""
+    rows, goal = load_selection(), load_goal_seeds(GOAL_FILES["dqn"])
+    assert [r["seed"] for r in rows] == [g["seed"] for g in goal] == [0, 1, 2, 3, 4]
+    for row, g in zip(rows, goal):
+        assert row["picked_worst_time_ratio"] == pytest.approx(g["worst_time_ratio"], rel=1e-3)
+        assert row["picked_meets"] == g["met_ideal"]
+        assert row["networks_meeting"] <= row["meeting"] <= row["pairs"]
+
+
+@pytest.mark.parametrize("change, words", [
+    (lambda rows: rows[0].pop("meeting"), "misses ['meeting']"),
+    (lambda rows: rows[0].update(meeting=-1), "meeting must be in [0, pairs]"),
+    (lambda rows: rows[0].update(best_rank_meeting=0, meeting=1), "best_rank_meeting must be in"),
+    (lambda rows: rows[0].update(best_rank_meeting=None, meeting=3), "null exactly when"),
+    (lambda rows: rows.clear(), "non-empty list"),
+])
+def test_a_malformed_study_is_named(tmp_path, change, words):
+    rows = json.loads(SELECTION_FILE.read_text())
+    change(rows)
+    path = tmp_path / "selection.json"
+    path.write_text(json.dumps(rows))
+    with pytest.raises(ValueError) as error:
+        load_selection(path)
+    assert str(path) in str(error.value) and words in str(error.value)
+
+
+def test_a_missing_study_is_named(tmp_path):
+    with pytest.raises(ValueError, match="selection file .* is unreadable"):
+        load_selection(tmp_path / "none.json")
