@@ -207,6 +207,20 @@ def test_readout_is_the_argmax_of_q_averaged_over_neighbouring_actions(width):
     assert not np.array_equal(expected, values.argmax(axis=-1))        # the readout matters here
 
 
+def test_one_readout_width_per_network_is_each_network_read_alone():
+    from elastolab.designs.dqn.policy import averaging_matrix, greedy
+
+    q = QNetwork(3, seeds=[0, 1, 2], inputs=2)
+    weights = q.numpy_views()
+    obs = np.random.default_rng(1).normal(size=(3, 40, 2)).astype(np.float32)
+    together = greedy(weights, obs, (1, 5, 13))
+    for i, width in enumerate((1, 5, 13)):
+        alone = {name: w[i:i + 1] for name, w in weights.items()}
+        assert np.array_equal(together[i], greedy(alone, obs[i:i + 1], width)[0])
+    with pytest.raises(ValueError, match="readout width must be an odd integer >= 1; got 4"):
+        averaging_matrix((3, 4), 101)
+
+
 def test_validation_chooses_the_readout_width_with_the_network():
     """Each width scored alone gives the per-width scores; the delivered agent reads out with
     the width of the best, and that width changes its actions."""
