@@ -14,12 +14,12 @@ validation's choice.  ``benchmarks/train_dqn.py --selection`` writes
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
 from ..designs.dqn.agent import DATA
+from ..designs.dqn.seeds import read_seed_rows
 from ..designs.dqn.validation import FINE_TIMES, NOISE_FLOOR, Case, Validator, validation_cases
 from ..model.load import TESTBED
 from .generalisation import TARGETS
@@ -94,13 +94,8 @@ def load_selection(path=SELECTION_FILE) -> list[dict]:
     ValueError naming it."""
     path = Path(path)
     try:
-        rows = json.loads(path.read_text())
-        if not isinstance(rows, list) or not rows:
-            raise ValueError("expected a non-empty list of seed rows")
+        rows = read_seed_rows(path, _KEYS)
         for row in rows:
-            missing = [key for key in _KEYS if key not in row]
-            if missing:
-                raise ValueError(f"a row misses {missing}")
             if not 0 <= row["meeting"] <= row["pairs"] or row["pairs"] < 1:
                 raise ValueError(f"meeting must be in [0, pairs]; got {row['meeting']} of "
                                  f"{row['pairs']}")

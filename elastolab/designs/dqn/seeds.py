@@ -16,7 +16,7 @@ import numpy as np
 
 from .agent import DATA
 
-__all__ = ["GOAL_FILES", "load_goal_seeds", "seed_medians"]
+__all__ = ["GOAL_FILES", "read_seed_rows", "load_goal_seeds", "seed_medians"]
 
 GOAL_FILES = {method: DATA[method] / "goal_seeds.json" for method in DATA}
 """Where the shipped per-seed results live, by method."""
@@ -27,6 +27,19 @@ _FLAGS = ("met_ideal", "met_testbed", "within_time")
 _MASSES = ("mass_reduction", "testbed_mass_reduction")
 
 
+def read_seed_rows(path, keys) -> list[dict]:
+    """The JSON list of per-seed rows in ``path``, every row with ``keys``; else ValueError
+    (or OSError), for the caller to name the file."""
+    rows = json.loads(Path(path).read_text())
+    if not isinstance(rows, list) or not rows:
+        raise ValueError("expected a non-empty list of seed rows")
+    for row in rows:
+        missing = [key for key in keys if key not in row]
+        if missing:
+            raise ValueError(f"a row misses {missing}")
+    return rows
+
+
 def load_goal_seeds(path) -> list[dict]:
     """The rows of a ``goal_seeds.json``, masses as float keys (kg).
 
@@ -34,13 +47,8 @@ def load_goal_seeds(path) -> list[dict]:
     """
     path = Path(path)
     try:
-        rows = json.loads(path.read_text())
-        if not isinstance(rows, list) or not rows:
-            raise ValueError("expected a non-empty list of seed rows")
+        rows = read_seed_rows(path, _NUMBERS + _FLAGS + _MASSES)
         for row in rows:
-            missing = [key for key in _NUMBERS + _FLAGS + _MASSES if key not in row]
-            if missing:
-                raise ValueError(f"a row misses {missing}")
             for key in _NUMBERS:
                 if isinstance(row[key], bool):
                     raise ValueError(f"{key} must be a number")
