@@ -164,12 +164,11 @@ validation cases alone; the smoothing keeps pins 0-2 and penalises jerk (1e-12 s
 about 16 Hz)."""
 
 DQN_MARKOV = DQN.replace(name="dqn_markov", observation="markov", time_fraction=0.2, n_step=1,
-                         exploration_radius=3, exploration_min=0.3, zero_output=False, mirror=False,
-                         readout_widths=(1,))
+                         exploration_radius=3, exploration_min=0.3, zero_output=False, mirror=False)
 """``dqn`` observing y_ref'' as well (a stated departure from eq. 17), with 1-step targets
 (no exploratory actions inside a target), exploration within 3 indices, 30 % of the time,
-no mirrored transitions, and the plain argmax as its only readout (validation choosing among
-averages over neighbouring actions, as ``dqn``'s does, has not been measured for this agent).
+no mirrored transitions; validated and delivered with ``dqn``'s seven readouts (five seeds:
+the median worst motion time 3.6 times the allowance, against 6.2 with the plain argmax alone).
 
 ``dqn``'s starts, gamma, minibatch and episodes serve this agent too (five seeds each,
 ``benchmarks/train_dqn.py --goal --method dqn_markov --set ...``: against the earlier
