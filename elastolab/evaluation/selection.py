@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..designs.dqn.agent import DATA
+from ..designs.dqn.agent import DATA, METHOD_OBSERVATIONS
 from ..designs.dqn.seeds import read_seed_rows
 from ..designs.dqn.validation import FINE_TIMES, NOISE_FLOOR, Case, Validator, validation_cases
 from ..model.load import TESTBED
@@ -56,7 +56,7 @@ def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0) -> 
         motion times / allowance), ``best_rank_meeting``: validation's rank (1 = its choice)
         of the best-ranked pair that meets, None if none does.
     """
-    method = {"error": "dqn", "markov": "dqn_markov"}[config.observation]
+    method = {obs: name for name, obs in METHOD_OBSERVATIONS.items()}[config.observation]
     target = TARGETS[method]
     count = len(networks["w1"])
     common = (count, TESTBED, config.env_options, config.smoothing, config.distance,
