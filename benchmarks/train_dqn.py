@@ -29,7 +29,8 @@ Run: ``.venv/bin/python benchmarks/train_dqn.py MODE [--seeds N] [--smoke]``, MO
   batched network; writes ``elastolab/data/<method>/buffer_ablation.json``.
 * ``--selection``: ``dqn`` on seeds 0..4, every validated network kept, and every
   (network, readout width) pair scored on validation's cases and on the reported ones
-  (ideal plant): how many pairs meet the whole target, and where validation ranks them;
+  (ideal plant): how many pairs meet the whole target, and where validation ranks them,
+  and what a choice that sees the reported motion times on 0.5 and 0.6 m moves would pick;
   writes ``elastolab/data/dqn/selection.json`` for chapter 3
   (:mod:`elastolab.evaluation.selection`).
 * ``--threads``: one gradient step with torch on 1 and on 2 threads.
@@ -313,7 +314,7 @@ def selection(seeds, smoke, out):
     print(f"\nselection: {config.name}, every validated network x readout widths "
           f"{config.readout_widths}, on validation's cases and the reported ones (ideal plant)")
     print(" seed | pairs | meeting the target (networks) | validation's choice: meets, worst T"
-          " | validation's rank of the best pair that meets")
+          " | validation's rank of the best pair that meets | near-test choice: meets, worst T")
     rows = []
     for seed in seeds:
         kept = []
@@ -323,7 +324,9 @@ def selection(seeds, smoke, out):
         rows.append(row)
         print(f" {seed:4d} | {row['pairs']:5d} | {row['meeting']:5d} ({row['networks_meeting']:3d})"
               f"                  | {'yes' if row['picked_meets'] else 'no':>3}, "
-              f"{row['picked_worst_time_ratio']:.2f}                 | {row['best_rank_meeting']}")
+              f"{row['picked_worst_time_ratio']:.2f}                 | {row['best_rank_meeting']!s:45}"
+              f" | {'yes' if row['near_picked_meets'] else 'no':>3}, "
+              f"{row['near_picked_worst_time_ratio']:.2f}")
     path = Path(out) / "selection.json"
     path.write_text(json.dumps(rows, indent=1) + "\n")
     print(f"written to {path}")

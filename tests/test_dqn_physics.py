@@ -200,17 +200,23 @@ def test_training_terms_split_what_the_gymnasium_env_pays_the_laws(feedforward):
         assert mine[1] > 5 * mine[0]                                 # in SI values e' outweighs e
 
 
-def test_law_residuals_of_a_grid_are_the_exact_residuals_of_each_law():
+@pytest.mark.parametrize("distance", [0.55, 0.6])
+def test_law_residuals_of_a_grid_are_the_exact_residuals_of_each_law(distance):
     """The fast search (one rollout a motion time for the whole grid) against each law's
-    smoothed design and the exact metric, on motion times and masses."""
+    smoothed design and the exact metric, on motion times and masses, on moves of two lengths."""
     cases = [Case(0.47, 0.281), Case(0.62, 0.281, 0.2), Case(0.4, 0.2)]
     k_ff, smoothing = LOAD.mass / LOAD.stiffness, {"jerk_weight": 1e-12}
-    pairs, residuals, solid = law_residuals(cases, k_ff, LOAD, smoothing, (1.5, 8.0), (0.06,))
+    pairs, residuals, solid = law_residuals(cases, k_ff, LOAD, smoothing, (1.5, 8.0), (0.06,),
+                                            distance)
     for j, (k_e, k_rate) in enumerate(pairs):
         for i, case in enumerate(cases):
-            u = linear_feedback_design(el.rest_to_rest(0.55, case.duration), LOAD, k_e, k_rate,
-                                       feedforward=k_ff, **smoothing)
+            reference = el.rest_to_rest(distance, case.duration)
+            u = linear_feedback_design(reference, LOAD, k_e, k_rate, feedforward=k_ff, **smoothing)
             plant = LOAD.with_mass(case.mass)
             assert residuals[i, j] == pytest.approx(el.residual_acceleration(u, plant), abs=1e-3)
-            assert solid[i] == pytest.approx(
-                el.residual_acceleration(el.rest_to_rest(0.55, case.duration), plant), rel=1e-9)
+            assert solid[i] == pytest.approx(el.residual_acceleration(reference, plant), rel=1e-9)
+
+
+def test_law_residuals_name_a_bad_distance():
+    with pytest.raises(ValueError, match="distance must be a finite number > 0"):
+        law_residuals([Case(0.4, 0.281)], distance=0.0)

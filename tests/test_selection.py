@@ -23,6 +23,26 @@ def test_the_study_finds_validations_choice_and_scores_it_as_the_exact_sweep_doe
     assert row["picked_worst_time_ratio"] == pytest.approx(goal["worst_time_ratio"], rel=1e-3)
     assert row["picked_meets"] == goal["met_ideal"]
     assert (row["best_rank_meeting"] is None) == (row["meeting"] == 0)
+    assert row["near_distances"] == [0.5, 0.6]
+    assert row["near_picked_meets"] in (True, False) and row["near_picked_worst_time_ratio"] > 0
+
+
+def test_the_near_test_choice_is_the_pair_best_on_the_reported_times_of_other_moves():
+    """Two networks, one of them the untrained start (far worse everywhere): the near-test
+    choice is the shipped network, and on the 0.55 m move itself (near_distances = the
+    reported move) its worst ratio is exactly the reported one."""
+    from elastolab.designs.dqn.network import QNetwork
+
+    agent = shipped_agent("dqn")
+    start = QNetwork(1, seeds=[0]).numpy_views()
+    networks = {name: np.concatenate([start[name], w]) for name, w in agent.weights.items()}
+    config = agent.config.replace(readout_widths=(agent.readout_width,))
+    row = selection_study(networks, config, near_distances=(agent.config.distance,))
+    goal = load_goal_seeds(GOAL_FILES["dqn"])[0]
+    assert row["near_picked_worst_time_ratio"] == pytest.approx(goal["worst_time_ratio"], rel=1e-3)
+    assert row["near_picked_worst_time_ratio"] == row["picked_worst_time_ratio"]
+    with pytest.raises(ValueError, match="near_distances must be a finite number > 0"):
+        selection_study(networks, config, near_distances=(0.0,))
 
 
 def test_the_study_needs_the_training_case_first():
@@ -47,6 +67,8 @@ def test_the_shipped_study_agrees_with_the_goal_rows():
     (lambda rows: rows[0].update(best_rank_meeting=0, meeting=1), "best_rank_meeting must be in"),
     (lambda rows: rows[0].update(best_rank_meeting=None, meeting=3), "null exactly when"),
     (lambda rows: rows.clear(), "non-empty list"),
+    (lambda rows: rows[0].update(near_picked_meets=1), "near_picked_meets must be true or false"),
+    (lambda rows: rows[0].update(near_distances=[0.5, -0.6]), "near_distances must be a non-empty"),
 ])
 def test_a_malformed_study_is_named(tmp_path, change, words):
     rows = json.loads(SELECTION_FILE.read_text())

@@ -7,8 +7,9 @@ best (:mod:`elastolab.designs.dqn.validation`).  :func:`selection_study` takes a
 ``config.readout_widths``, and asks of every (network, width) pair: does it meet the
 agent's whole target on the ideal plant (:data:`~elastolab.evaluation.generalisation.TARGETS`:
 the training case, every reported motion time, the required masses), and where does
-validation rank it?  Only measured, never used to choose: the delivered agent is
-validation's choice.  ``benchmarks/train_dqn.py --selection`` writes
+validation rank it?  And would a choice that sees the reported motion times themselves,
+played on moves of other lengths (``near_distances``), pick a pair that meets?  Only
+measured, never used to choose: the delivered agent is validation's choice.  ``benchmarks/train_dqn.py --selection`` writes
 ``elastolab/data/dqn/selection.json`` for chapter 3; :func:`load_selection` reads it.
 """
 
@@ -18,22 +19,28 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import _validation as check
 from ..designs.dqn.agent import DATA, METHOD_OBSERVATIONS
 from ..designs.dqn.seeds import read_seed_rows
 from ..designs.dqn.validation import FINE_TIMES, NOISE_FLOOR, Case, Validator, validation_cases
 from ..model.load import TESTBED
 from .generalisation import TARGETS
 
-__all__ = ["SELECTION_FILE", "selection_study", "load_selection"]
+__all__ = ["SELECTION_FILE", "NEAR_DISTANCES", "selection_study", "load_selection"]
 
 SELECTION_FILE = DATA["dqn"] / "selection.json"
 """Where the shipped study of ``dqn``'s seeds lives."""
 
 _KEYS = ("seed", "pairs", "meeting", "picked_meets", "picked_worst_time_ratio",
-         "best_rank_meeting", "networks_meeting")
+         "best_rank_meeting", "networks_meeting", "near_distances", "near_picked_meets",
+         "near_picked_worst_time_ratio")
+
+NEAR_DISTANCES = (0.5, 0.6)
+"""Move lengths (m) of the study's near-test choice: the reported motion times, other moves."""
 
 
-def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0) -> dict:
+def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0,
+                    near_distances=NEAR_DISTANCES) -> dict:
     """Every (network, readout width) pair against validation and against its target.
 
     Parameters
@@ -46,6 +53,11 @@ def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0) -> 
         The reported motion times (s) at the training mass; the training case is the first.
     seed : int
         The run's seed (recorded).
+    near_distances : sequence of float
+        Move lengths (m) for the near-test choice: the pair whose worst residual over
+        ``times`` at the training mass, on moves of these lengths (each case against its
+        own allowance), is smallest.  Cases that the reported ones nearly are: the
+        choice a validation could make at best without the reported cases themselves.
 
     Returns
     -------
@@ -54,7 +66,8 @@ def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0) -> 
         ``networks_meeting`` (networks with at least one such width), ``picked_meets`` and
         ``picked_worst_time_ratio`` of validation's choice (worst residual over the reported
         motion times / allowance), ``best_rank_meeting``: validation's rank (1 = its choice)
-        of the best-ranked pair that meets, None if none does.
+        of the best-ranked pair that meets, None if none does; ``near_picked_meets`` and
+        ``near_picked_worst_time_ratio``: the same of the near-test choice.
     """
     method = {obs: name for name, obs in METHOD_OBSERVATIONS.items()}[config.observation]
     target = TARGETS[method]
@@ -80,13 +93,23 @@ def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0) -> 
     order = np.argsort(scores, kind="stable")             # validation's ranking, best first
     rank = np.empty(len(order), int)
     rank[order] = np.arange(1, len(order) + 1)
-    picked = order[0]
-    worst = (residuals[:n, picked] / reported.allowance[:n]).max()
+    worst = (residuals[:n] / reported.allowance[:n, None]).max(axis=0)   # (pairs,)
+    near = np.zeros(len(scores))
+    for distance in near_distances:
+        moved = Validator([Case(t, TESTBED.mass, target.time_fraction) for t in times],
+                          *common[:4], check.positive("near_distances", distance, "m"),
+                          *common[5:])
+        ratio = moved.residuals(networks).reshape(n, -1) / moved.allowance[:, None]
+        near = np.maximum(near, ratio.max(axis=0))
+    picked, near_picked = order[0], int(np.argmin(near))
     widths = len(config.readout_widths)
     return {"seed": int(seed), "pairs": int(len(scores)), "meeting": int(meets.sum()),
             "networks_meeting": int(meets.reshape(count, widths).any(axis=1).sum()),
-            "picked_meets": bool(meets[picked]), "picked_worst_time_ratio": float(worst),
-            "best_rank_meeting": int(rank[meets].min()) if meets.any() else None}
+            "picked_meets": bool(meets[picked]), "picked_worst_time_ratio": float(worst[picked]),
+            "best_rank_meeting": int(rank[meets].min()) if meets.any() else None,
+            "near_distances": [float(d) for d in near_distances],
+            "near_picked_meets": bool(meets[near_picked]),
+            "near_picked_worst_time_ratio": float(worst[near_picked])}
 
 
 def load_selection(path=SELECTION_FILE) -> list[dict]:
@@ -105,6 +128,14 @@ def load_selection(path=SELECTION_FILE) -> list[dict]:
                                  f"{row['best_rank_meeting']!r}")
             if (row["meeting"] == 0) != (row["best_rank_meeting"] is None):
                 raise ValueError("best_rank_meeting must be null exactly when no pair meets")
+            for key in ("picked_meets", "near_picked_meets"):
+                if not isinstance(row[key], bool):
+                    raise ValueError(f"{key} must be true or false; got {row[key]!r}")
+            if not (isinstance(row["near_distances"], list) and row["near_distances"]
+                    and all(not isinstance(d, bool) and isinstance(d, (int, float)) and d > 0
+                            for d in row["near_distances"])):
+                raise ValueError(f"near_distances must be a non-empty list of lengths > 0 (m); "
+                                 f"got {row['near_distances']!r}")
     except (OSError, ValueError, TypeError) as error:
         raise ValueError(f"selection file {str(path)!r} is unreadable: {error}") from None
     return rows

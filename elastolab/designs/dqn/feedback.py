@@ -15,6 +15,7 @@ import numpy as np
 
 from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
+from ...model.scenario import PAPER
 from ...model.trajectory import Trajectory, rest_to_rest
 from .dynamics import ACTIONS, CorrectionDynamics
 from .smoothing import smooth_corrections
@@ -164,8 +165,10 @@ def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
 
 def law_residuals(cases, feedforward: float = 0.0, load: ElasticLoad = TESTBED,
                   smoothing: dict | None = None, gains=GAIN_GRID,
-                  rate_gains=RATE_GAIN_GRID) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every law of the grid on ``cases`` (:class:`~.validation.Case`), designed with ``load``.
+                  rate_gains=RATE_GAIN_GRID,
+                  distance: float = PAPER.distance) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every law of the grid on ``cases`` (:class:`~.validation.Case`), designed with ``load``,
+    on moves of ``distance`` (m).
 
     Returns (pairs (n, 2) of (k_e, k_rate) in grid order, residuals (cases, n) in
     m/s^2, solid's residual (cases,)), the residuals from
@@ -180,16 +183,18 @@ def law_residuals(cases, feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     >>> round(float(residuals[0, 0] / solid[0]), 6)   # no feedback, no feed-forward: solid
     1.0
     """
-    pairs, residuals, validator = _on_cases(cases, feedforward, load, smoothing, gains, rate_gains)
+    pairs, residuals, validator = _on_cases(cases, feedforward, load, smoothing, gains, rate_gains,
+                                            distance)
     return pairs, residuals, np.array([m.solid for m in validator.maps])
 
 
-def _on_cases(cases, feedforward, load, smoothing, gains, rate_gains):
+def _on_cases(cases, feedforward, load, smoothing, gains, rate_gains, distance=PAPER.distance):
     """(pairs, residuals (cases, n), the Validator): every pair of the grid is one copy of the
     environment, so one rollout a motion time."""
     check.non_negative("feedforward", feedforward, "s^2")
     pairs = _gain_pairs(gains, rate_gains)
-    validator = Validator(cases, len(pairs), load, {"observation": "markov"}, smoothing or {})
+    validator = Validator(cases, len(pairs), load, {"observation": "markov"}, smoothing or {},
+                          check.positive("distance", distance, "m"))
     return pairs, validator.policy_residuals(_law(*pairs.T, feedforward)), validator
 
 
