@@ -326,7 +326,8 @@ def selection(seeds, smoke, out):
               f"                  | {'yes' if row['picked_meets'] else 'no':>3}, "
               f"{row['picked_worst_time_ratio']:.2f}                 | {row['best_rank_meeting']!s:45}"
               f" | {'yes' if row['near_picked_meets'] else 'no':>3}, "
-              f"{row['near_picked_worst_time_ratio']:.2f}")
+              f"{row['near_picked_worst_time_ratio']:.2f} | meeting on the near moves too: "
+              f"{row['meeting_on_near']}")
     path = Path(out) / "selection.json"
     path.write_text(json.dumps(rows, indent=1) + "\n")
     print(f"written to {path}")

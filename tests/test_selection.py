@@ -25,6 +25,7 @@ def test_the_study_finds_validations_choice_and_scores_it_as_the_exact_sweep_doe
     assert (row["best_rank_meeting"] is None) == (row["meeting"] == 0)
     assert row["near_distances"] == [0.5, 0.6]
     assert row["near_picked_meets"] in (True, False) and row["near_picked_worst_time_ratio"] > 0
+    assert 0 <= row["meeting_on_near"] <= row["meeting"] and row["meeting_on_near"] % 2 == 0
 
 
 def test_the_near_test_choice_is_the_pair_best_on_the_reported_times_of_other_moves():
@@ -41,6 +42,7 @@ def test_the_near_test_choice_is_the_pair_best_on_the_reported_times_of_other_mo
     goal = load_goal_seeds(GOAL_FILES["dqn"])[0]
     assert row["near_picked_worst_time_ratio"] == pytest.approx(goal["worst_time_ratio"], rel=1e-3)
     assert row["near_picked_worst_time_ratio"] == row["picked_worst_time_ratio"]
+    assert row["meeting_on_near"] == row["meeting"]       # the near move is the reported one
     with pytest.raises(ValueError, match="near_distances must be a finite number > 0"):
         selection_study(networks, config, near_distances=(0.0,))
 
@@ -65,9 +67,10 @@ def test_the_shipped_study_agrees_with_the_goal_rows():
     (lambda rows: rows[0].pop("meeting"), "misses ['meeting']"),
     (lambda rows: rows[0].update(meeting=-1), "meeting must be in [0, pairs]"),
     (lambda rows: rows[0].update(best_rank_meeting=0, meeting=1), "best_rank_meeting must be in"),
-    (lambda rows: rows[0].update(best_rank_meeting=None, meeting=3), "null exactly when"),
+    (lambda rows: rows[0].update(best_rank_meeting=None), "null exactly when"),
     (lambda rows: rows.clear(), "non-empty list"),
     (lambda rows: rows[0].update(near_picked_meets=1), "near_picked_meets must be true or false"),
+    (lambda rows: rows[0].update(meeting_on_near=rows[0]["meeting"] + 1), "meeting_on_near must be in"),
     (lambda rows: rows[0].update(near_distances=[0.5, -0.6]), "near_distances must be a non-empty"),
 ])
 def test_a_malformed_study_is_named(tmp_path, change, words):

@@ -33,7 +33,7 @@ SELECTION_FILE = DATA["dqn"] / "selection.json"
 
 _KEYS = ("seed", "pairs", "meeting", "picked_meets", "picked_worst_time_ratio",
          "best_rank_meeting", "networks_meeting", "near_distances", "near_picked_meets",
-         "near_picked_worst_time_ratio")
+         "near_picked_worst_time_ratio", "meeting_on_near")
 
 NEAR_DISTANCES = (0.5, 0.6)
 """Move lengths (m) of the study's near-test choice: the reported motion times, other moves."""
@@ -67,7 +67,9 @@ def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0,
         ``picked_worst_time_ratio`` of validation's choice (worst residual over the reported
         motion times / allowance), ``best_rank_meeting``: validation's rank (1 = its choice)
         of the best-ranked pair that meets, None if none does; ``near_picked_meets`` and
-        ``near_picked_worst_time_ratio``: the same of the near-test choice.
+        ``near_picked_worst_time_ratio``: the same of the near-test choice;
+        ``meeting_on_near``: pairs that meet and stay within the allowance at every one of
+        ``times`` on every move of ``near_distances`` as well.
     """
     method = {obs: name for name, obs in METHOD_OBSERVATIONS.items()}[config.observation]
     target = TARGETS[method]
@@ -94,7 +96,7 @@ def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0,
     rank = np.empty(len(order), int)
     rank[order] = np.arange(1, len(order) + 1)
     worst = (residuals[:n] / reported.allowance[:n, None]).max(axis=0)   # (pairs,)
-    near = np.zeros(len(scores))
+    near = np.zeros(len(scores))   # worst ratio over the near moves' motion times, per pair
     for distance in near_distances:
         moved = Validator([Case(t, TESTBED.mass, target.time_fraction) for t in times],
                           *common[:4], check.positive("near_distances", distance, "m"),
@@ -109,7 +111,8 @@ def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0,
             "best_rank_meeting": int(rank[meets].min()) if meets.any() else None,
             "near_distances": [float(d) for d in near_distances],
             "near_picked_meets": bool(meets[near_picked]),
-            "near_picked_worst_time_ratio": float(worst[near_picked])}
+            "near_picked_worst_time_ratio": float(worst[near_picked]),
+            "meeting_on_near": int((meets & (near < 1.0)).sum())}
 
 
 def load_selection(path=SELECTION_FILE) -> list[dict]:
@@ -126,6 +129,9 @@ def load_selection(path=SELECTION_FILE) -> list[dict]:
                     1 <= row["best_rank_meeting"] <= row["pairs"]):
                 raise ValueError(f"best_rank_meeting must be in [1, pairs] or null; got "
                                  f"{row['best_rank_meeting']!r}")
+            if not 0 <= row["meeting_on_near"] <= row["meeting"]:
+                raise ValueError(f"meeting_on_near must be in [0, meeting]; got "
+                                 f"{row['meeting_on_near']!r}")
             if (row["meeting"] == 0) != (row["best_rank_meeting"] is None):
                 raise ValueError("best_rank_meeting must be null exactly when no pair meets")
             for key in ("picked_meets", "near_picked_meets"):
