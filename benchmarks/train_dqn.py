@@ -224,7 +224,8 @@ def sb3_recipe(seeds, smoke):
           " elastolab, SB3 | ratio")
     ratios = []
     for seed in seeds:
-        ours = train(config, seeds=[seed], progress=False)
+        # Validated in this process, as SB3's callback validates: both clocks include it.
+        ours = train(config, seeds=[seed], progress=False, background=False)
         ours_log = [(e["wall_time"], e["validation_score"][0]) for e in ours.log]
         torch.manual_seed(seed)
         kwargs = dict(initial_error=config.initial_error, initial_rate=config.initial_rate,

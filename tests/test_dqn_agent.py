@@ -248,6 +248,22 @@ def test_validation_chooses_the_readout_width_with_the_network():
                               plain.corrections(reference, el.TESTBED))
 
 
+@pytest.mark.parametrize("config", [DQN, DQN_MARKOV], ids=["dqn", "dqn_markov"])
+def test_validation_beside_training_is_bit_for_bit_validation_within_it(config):
+    """The worker process validates the same networks to the same numbers: the same log (but
+    for the wall times), the same delivered networks and readouts, for two seeds at once."""
+    config = config.replace(episodes=12, learning_starts=0, validate_every=2, envs=2)
+    beside = train(config, seeds=[0, 1], progress=False, background=True)
+    within = train(config, seeds=[0, 1], progress=False, background=False)
+    assert len(beside.log) == len(within.log) == 6
+    for a, b in zip(beside.log, within.log):
+        assert {k: v for k, v in a.items() if k != "wall_time"} == \
+            {k: v for k, v in b.items() if k != "wall_time"}
+    for name in beside.weights:
+        np.testing.assert_array_equal(beside.weights[name], within.weights[name])
+    assert beside.readout_widths == within.readout_widths
+
+
 def test_ctrl_c_returns_the_best_network_so_far(stop_training_after):
     stop_training_after(3)  # Ctrl-C in episode four
     result = train(DQN.replace(episodes=50, learning_starts=0, validate_every=1, envs=2),

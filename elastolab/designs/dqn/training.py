@@ -12,7 +12,8 @@ batched :class:`~elastolab.designs.dqn.network.QNetwork`:
 3. every ``validate_every`` episodes, roll out the greedy policy on the
    held-out validation cases (:mod:`.validation`), read out with each of
    ``config.readout_widths``, and keep the best network with its readout (exploring, the
-   agent acts on argmax Q).
+   agent acts on argmax Q).  The rollouts run in a second process while training goes on
+   (:mod:`.background`), with the same result.
 
 Everything random derives from the seed (network initialisation, initial
 errors, exploration, replay sampling), and torch runs on one thread, so a
@@ -34,9 +35,9 @@ from ...model.load import TESTBED, ElasticLoad
 from .config import DQN, DQNConfig
 from .dynamics import ACTIONS
 from .network import QNetwork, double_dqn_target
+from .background import Validations
 from .policy import greedy
-from .validation import Validator, residual_map, validation_cases
-from .vector_env import VectorElasticHandling, rollout
+from .vector_env import VectorElasticHandling
 
 __all__ = ["TrainingResult", "train", "ReplayBuffer", "n_step_transitions", "mirrored",
            "td_loss", "TORCH_THREADS"]
@@ -135,7 +136,8 @@ class TrainingResult:
 
 
 def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
-          load: ElasticLoad = TESTBED, on_validation=None) -> TrainingResult:
+          load: ElasticLoad = TESTBED, on_validation=None,
+          background: bool = True) -> TrainingResult:
     """Train one Double DQN per seed (all seeds as one batched network).
 
     Parameters
@@ -157,6 +159,9 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
     on_validation : callable, optional
         Called after every validation with a copy of the networks just validated (a dict of
         numpy arrays, one network per seed): to study the choice (:mod:`elastolab.evaluation.selection`).
+    background : bool
+        Validate in a second process while training goes on (:mod:`.background`; the
+        result is the same, the wall time shorter on two cores), else in this one.
 
     Returns
     -------
@@ -171,7 +176,7 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
     --------
     >>> from elastolab.designs.dqn.config import DQN
     >>> result = train(DQN.replace(episodes=2, learning_starts=0, validate_every=1),
-    ...                seeds=[0], progress=False)
+    ...                seeds=[0], progress=False, background=False)
     >>> result.weights["w1"].shape, len(result.log)
     ((1, 2, 48), 2)
     """
@@ -198,18 +203,29 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
     acting = online.numpy_views()  # numpy views of the online weights: greedy actions
     # N_B transitions, but never more than the run produces (the ring never wraps then).
     buffer = ReplayBuffer(count, min(c.buffer_size, c.episodes * per_episode), size)
-    validator = Validator(validation_cases(c.time_fraction, load.mass, c.duration), count,
-                          load, c.env_options, c.smoothing, c.distance, c.control_step,
-                          c.settling_time, c.readout_widths)
-    # The training case is logged (learning curves), never used to select.
-    training_case = residual_map(c.duration, load, tuple(sorted(c.smoothing.items())),
-                                 c.distance, c.control_step)
-    training_envs = VectorElasticHandling(count, load, c.duration, c.distance, c.control_step,
-                                          c.settling_time, **c.env_options)
+    validations = Validations(config, count, load, background)
     best_score = np.full(count, np.inf)
     best = {name: w.copy() for name, w in acting.items()}
     best_width = np.full(count, c.readout_widths[0])
     result = TrainingResult(best, config, seeds)
+
+    def keep(entry: dict, validated: dict, outcome) -> None:
+        """Log a validation and keep every network that beats its best score so far."""
+        nonlocal best_score, best_width
+        improved = outcome.score < best_score
+        best_score = np.where(improved, outcome.score, best_score)
+        best_width = np.where(improved, outcome.width, best_width)
+        for name, w in validated.items():
+            best[name][improved] = w[improved]
+        result.log.append({
+            **entry, "validation_score": outcome.score.tolist(),
+            "readout_width": outcome.width.tolist(), "best_validation_score": best_score.tolist(),
+            "validation_residuals": outcome.residuals.T.tolist(),
+            "training_case_reduction": outcome.training_case_reduction.tolist(),
+        })
+        bar.set_postfix(score=f"{np.median(outcome.score):.2f}",
+                        best=f"{np.median(best_score):.2f}")
+
     gradient_steps = 0
     start, cpu_start = time.perf_counter(), time.process_time()
     bar = tqdm(range(c.episodes), disable=not progress, desc=f"Double DQN ({c.name})",
@@ -252,38 +268,32 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
             transitions = n_step_transitions(obs_seq, act_seq, rew_seq, c.gamma, c.n_step)
             buffer.add(*(mirrored(transitions) if c.mirror else transitions))
 
-            # 3. Validate the greedy policy on the held-out cases; keep the best network.
+            # 3. Validate the greedy policy on the held-out cases (in a second process, while
+            #    training goes on); keep the best network.
             if (episode + 1) % c.validate_every == 0 or episode + 1 == c.episodes:
-                score, width, residuals = validator.best(validator.residuals(acting))
-                improved = score < best_score
-                best_score = np.where(improved, score, best_score)
-                best_width = np.where(improved, width, best_width)
-                for name, w in acting.items():
-                    best[name][improved] = w[improved]
-                corrections = rollout(lambda o: greedy(acting, o[:, None, :], tuple(width))[:, 0],
-                                      training_envs)
-                training = training_case(corrections) / training_case.solid
-                result.log.append({
+                validated = {name: w.copy() for name, w in acting.items()}
+                validations.submit(validated, {
                     "episode": episode + 1, "env_steps": (episode + 1) * c.envs * steps,
                     "gradient_steps": gradient_steps, "wall_time": time.perf_counter() - start,
-                    "epsilon": epsilon, "return": rew_seq.sum(axis=-1).mean(axis=-1).tolist(),
-                    "validation_score": score.tolist(), "readout_width": width.tolist(),
-                    "best_validation_score": best_score.tolist(),
-                    "validation_residuals": residuals.T.tolist(),
-                    "training_case_reduction": (1.0 - training).tolist(),
-                })
+                    "epsilon": epsilon, "return": rew_seq.sum(axis=-1).mean(axis=-1).tolist()})
                 if on_validation is not None:
-                    on_validation({name: w.copy() for name, w in acting.items()})
-                bar.set_postfix(score=f"{np.median(score):.2f}",
-                                best=f"{np.median(best_score):.2f}")
+                    on_validation({name: w.copy() for name, w in validated.items()})
+            for done in validations.collect(wait=False):
+                keep(*done)
     except KeyboardInterrupt:
         result.interrupted = True
     finally:
         bar.close()
+        try:
+            for done in validations.collect():  # every validation handed over, Ctrl-C or not
+                keep(*done)
+        finally:
+            validations.close()
     result.readout_widths = [int(w) for w in best_width]
     if c.deliver == "last" or not result.log:
         result.weights = {name: w.copy() for name, w in acting.items()}
-        result.readout_widths = [int(w) for w in (width if result.log else best_width)]
+        if result.log:
+            result.readout_widths = [int(w) for w in result.log[-1]["readout_width"]]
     result.wall_time = time.perf_counter() - start
     result.cpu_time = time.process_time() - cpu_start
     return result
