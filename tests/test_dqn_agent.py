@@ -264,6 +264,39 @@ def test_validation_beside_training_is_bit_for_bit_validation_within_it(config):
     assert beside.readout_widths == within.readout_widths
 
 
+def test_validations_run_in_a_worker_process_on_linux_with_two_cores():
+    import os
+    import sys
+
+    from elastolab.designs.dqn.background import Validations
+
+    validations = Validations(DQN, 1)
+    try:
+        expected = sys.platform.startswith("linux") and len(os.sched_getaffinity(0)) > 1
+        assert (validations.pool is not None) == expected
+    finally:
+        validations.close()
+
+
+def test_ctrl_c_while_waiting_for_the_last_validations_keeps_what_was_collected(monkeypatch):
+    """A Ctrl-C during the final wait (the worker still busy) ends training as the first one
+    does: interrupted, with every validation already taken back."""
+    from elastolab.designs.dqn import background
+
+    def impatient(self, wait=True):  # a busy worker: nothing before the end, then a Ctrl-C
+        while wait and len(self.pending) > 1:
+            yield self.pending.popleft()
+        if wait:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(background.Validations, "collect", impatient)
+    result = train(DQN.replace(episodes=4, learning_starts=0, validate_every=1, envs=2),
+                   seeds=[0], progress=False, background=False)
+    assert result.interrupted and len(result.log) == 3       # the last one was still pending
+    assert result.log[-1]["best_validation_score"][0] == min(
+        e["validation_score"][0] for e in result.log)
+
+
 def test_ctrl_c_returns_the_best_network_so_far(stop_training_after):
     stop_training_after(3)  # Ctrl-C in episode four
     result = train(DQN.replace(episodes=50, learning_starts=0, validate_every=1, envs=2),

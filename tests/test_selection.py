@@ -45,6 +45,30 @@ def test_the_near_test_choice_is_the_pair_best_on_the_reported_times_of_other_mo
     assert row["meeting_on_near"] == row["meeting"]       # the near move is the reported one
     with pytest.raises(ValueError, match="near_distances must be a finite number > 0"):
         selection_study(networks, config, near_distances=(0.0,))
+    with pytest.raises(ValueError, match="near_distances must hold at least one move length"):
+        selection_study(networks, config, near_distances=())
+
+
+def test_the_near_test_choice_against_each_readout_scored_alone():
+    """One network read out three ways: the pair with the smallest worst ratio over the reported
+    motion times on 0.5 and 0.6 m moves, each readout scored by its own Validators, is the study's
+    near-test choice, and its worst ratio on the reported move is the study's."""
+    from elastolab.designs.dqn.validation import FINE_TIMES, Case, Validator
+    from elastolab.model.load import TESTBED
+
+    agent = shipped_agent("dqn")
+    config = agent.config.replace(readout_widths=(1, 5, 9))
+    row = selection_study(agent.weights, config, near_distances=(0.5, 0.6))
+
+    def worst(width, distance):
+        v = Validator([Case(t, TESTBED.mass) for t in FINE_TIMES], 1, TESTBED, config.env_options,
+                      config.smoothing, distance, readout_widths=(width,))
+        return float((v.residuals(agent.weights)[:, 0, 0] / v.allowance).max())
+
+    near = {w: max(worst(w, 0.5), worst(w, 0.6)) for w in config.readout_widths}
+    picked = min(config.readout_widths, key=near.get)
+    assert row["near_picked_worst_time_ratio"] == pytest.approx(worst(picked, 0.55), rel=1e-12)
+    assert len(set(near.values())) == 3                      # no tie decides the choice
 
 
 def test_the_study_needs_the_training_case_first():
@@ -71,6 +95,8 @@ def test_the_shipped_study_agrees_with_the_goal_rows():
     (lambda rows: rows.clear(), "non-empty list"),
     (lambda rows: rows[0].update(near_picked_meets=1), "near_picked_meets must be true or false"),
     (lambda rows: rows[0].update(meeting_on_near=rows[0]["meeting"] + 1), "meeting_on_near must be in"),
+    (lambda rows: rows[0].update(meeting_on_near=True), "meeting_on_near must be in"),
+    (lambda rows: rows[0].update(near_picked_worst_time_ratio="1.2"), "must be a number > 0"),
     (lambda rows: rows[0].update(near_distances=[0.5, -0.6]), "near_distances must be a non-empty"),
 ])
 def test_a_malformed_study_is_named(tmp_path, change, words):

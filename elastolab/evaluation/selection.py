@@ -96,6 +96,9 @@ def selection_study(networks: dict, config, times=FINE_TIMES, seed: int = 0,
     rank = np.empty(len(order), int)
     rank[order] = np.arange(1, len(order) + 1)
     worst = (residuals[:n] / reported.allowance[:n, None]).max(axis=0)   # (pairs,)
+    near_distances = tuple(near_distances)
+    if not near_distances:
+        raise ValueError("near_distances must hold at least one move length (m); got ()")
     near = np.zeros(len(scores))   # worst ratio over the near moves' motion times, per pair
     for distance in near_distances:
         moved = Validator([Case(t, TESTBED.mass, target.time_fraction) for t in times],
@@ -129,11 +132,16 @@ def load_selection(path=SELECTION_FILE) -> list[dict]:
                     1 <= row["best_rank_meeting"] <= row["pairs"]):
                 raise ValueError(f"best_rank_meeting must be in [1, pairs] or null; got "
                                  f"{row['best_rank_meeting']!r}")
-            if not 0 <= row["meeting_on_near"] <= row["meeting"]:
+            near = row["meeting_on_near"]
+            if isinstance(near, bool) or not isinstance(near, int) or not 0 <= near <= row["meeting"]:
                 raise ValueError(f"meeting_on_near must be in [0, meeting]; got "
                                  f"{row['meeting_on_near']!r}")
             if (row["meeting"] == 0) != (row["best_rank_meeting"] is None):
                 raise ValueError("best_rank_meeting must be null exactly when no pair meets")
+            for key in ("picked_worst_time_ratio", "near_picked_worst_time_ratio"):
+                value = row[key]
+                if isinstance(value, bool) or not isinstance(value, (int, float)) or not value > 0:
+                    raise ValueError(f"{key} must be a number > 0; got {row[key]!r}")
             for key in ("picked_meets", "near_picked_meets"):
                 if not isinstance(row[key], bool):
                     raise ValueError(f"{key} must be true or false; got {row[key]!r}")

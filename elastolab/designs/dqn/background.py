@@ -21,7 +21,9 @@ Examples
 from __future__ import annotations
 
 import multiprocessing
+import os
 import signal
+import sys
 from collections import deque
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -91,17 +93,19 @@ class Validations:
         As :class:`ValidationJob`.
     background : bool
         Validate in one worker process, else in this process, at once.  The worker is
-        forked: it needs none of torch, and a spawned one would run the calling script's
-        ``__main__`` again.  Where processes cannot be forked (Windows), validation stays in
-        this process.
+        forked (on Linux, where that is safe; elsewhere, or with a single core, validation
+        stays in this process): it needs none of torch, and a spawned one would run the
+        calling script's ``__main__`` again.  It is forked at once, before training starts
+        its threads (the progress bar's).
     """
 
     def __init__(self, config, count: int, load: ElasticLoad = TESTBED, background: bool = True):
         self.pending = deque()   # (info, weights, future or outcome), in the order handed over
-        if background and "fork" in multiprocessing.get_all_start_methods():
+        if background and sys.platform.startswith("linux") and len(os.sched_getaffinity(0)) > 1:
             self.job = None
             self.pool = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("fork"),
                                             initializer=_start, initargs=(config, count, load))
+            self.pool.submit(int)   # fork the worker now (it builds its job meanwhile)
         else:
             self.job, self.pool = ValidationJob(config, count, load), None
 

@@ -128,7 +128,8 @@ class TrainingResult:
     weights: dict
     config: DQNConfig
     seeds: list
-    log: list = field(default_factory=list)   # one dict per validation, per-seed lists
+    log: list = field(default_factory=list)   # one dict per validation, per-seed lists; its
+                                              # wall_time: when the network was handed over
     wall_time: float = 0.0   # s, from the start of the training loop
     cpu_time: float = 0.0    # s of processor time of this process over the same span
     interrupted: bool = False
@@ -287,6 +288,8 @@ def train(config: DQNConfig = DQN, seeds=(0,), progress: bool = True,
         try:
             for done in validations.collect():  # every validation handed over, Ctrl-C or not
                 keep(*done)
+        except KeyboardInterrupt:  # Ctrl-C while waiting for them: keep those collected
+            result.interrupted = True
         finally:
             validations.close()
     result.readout_widths = [int(w) for w in best_width]
