@@ -118,19 +118,42 @@ def test_reported_and_validation_motion_times_are_disjoint():
     assert len(FINE_TIMES) + len(VALIDATION_TIMES) == 41
 
 
+@pytest.mark.parametrize("actions", [101, 401])
 @pytest.mark.parametrize("duration", [0.4, 0.57, 0.8])
-def test_the_feed_forward_law_rounds_fbcs_correction_at_mid_step(duration):
-    """With no feedback the Markov law is (m/c) y_ref''(t_k + h/2) on the action grid (closed form)."""
-    from elastolab.designs.dqn.dynamics import ACTIONS
-
+def test_the_feed_forward_law_rounds_fbcs_correction_at_mid_step(duration, actions):
+    """With no feedback the Markov law is (m/c) y_ref''(t_k + h/2) on the action grid (closed form),
+    the paper's 101 actions 0.6 mm apart or 401 over the same +-3 cm."""
+    grid = np.linspace(-0.03, 0.03, actions)
     reference = el.rest_to_rest(0.55, duration)
     k_ff = LOAD.mass / LOAD.stiffness
-    a = linear_feedback_corrections(reference, LOAD, 0.0, 0.0, feedforward=k_ff)
+    a = linear_feedback_corrections(reference, LOAD, 0.0, 0.0, feedforward=k_ff, actions=actions)
     middle = 0.01 * (np.arange(a.size) + 0.5)
     exact = k_ff * reference(middle, 2)
-    nearest = ACTIONS[np.abs(ACTIONS[None, :] - exact[:, None]).argmin(axis=1)]
+    nearest = grid[np.abs(grid[None, :] - exact[:, None]).argmin(axis=1)]
     np.testing.assert_allclose(a, nearest, atol=1e-12)
-    assert np.abs(a - exact).max() <= 0.5 * (ACTIONS[1] - ACTIONS[0]) + 1e-12
+    assert np.abs(a - exact).max() <= 0.5 * 0.06 / (actions - 1) + 1e-12
+
+
+@pytest.mark.parametrize("actions", [0, 2, 100, 3.5, "101", True])
+def test_an_action_grid_without_a_zero_correction_is_refused_by_name(actions):
+    from elastolab.designs.dqn.dynamics import action_grid
+    from elastolab.designs.dqn.vector_env import VectorElasticHandling
+
+    for make in (action_grid, lambda n: VectorElasticHandling(1, actions=n),
+                 lambda n: training_returns(gains=(1.0,), rate_gains=(0.0,), actions=n)):
+        with pytest.raises(ValueError, match=r"^actions must be an (odd )?integer >= 3"):
+            make(actions)
+
+
+def test_a_finer_grid_holds_its_own_corrections():
+    """Action i of a 401-action environment holds -3 cm + 0.15 mm i; the paper's grid is the default."""
+    from elastolab.designs.dqn.vector_env import VectorElasticHandling
+
+    envs = VectorElasticHandling(3, actions=401)
+    envs.reset()
+    envs.step(np.array([0, 200, 263]))
+    np.testing.assert_allclose(envs.correction, [-0.03, 0.0, -0.03 + 263 * 0.00015], atol=1e-15)
+    np.testing.assert_array_equal(VectorElasticHandling(1).actions, ACTIONS)
 
 
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
@@ -171,6 +194,43 @@ def test_training_returns_are_what_the_gymnasium_env_pays_the_laws(feedforward):
         env.reset()
         total = sum(env.step(int(np.argmin(np.abs(ACTIONS - a))))[1] for a in corrections)
         assert total == pytest.approx(expected, rel=1e-12)
+
+
+def test_on_a_finer_grid_a_law_acts_and_is_paid_as_the_exact_motion_says():
+    """The law on 401 actions against an independent model: scipy's zero-order-hold
+    discretisation of eq. (7) for the staircase, plus the exact response to y_ref.  Every
+    correction is the law's value rounded to the 0.15 mm grid at the observed (e, e') (left
+    limits, before the new action), and training_returns(actions=401) is eq. (18) summed over
+    the 40 steps and the 20 samples of the settling window."""
+    from scipy import signal
+
+    m, d, c = LOAD.mass, LOAD.damping, LOAD.stiffness
+    k_ff, k_e, k_rate, h = m / c, 5.0, 0.06, 0.01
+    reference = el.rest_to_rest(0.55, 0.4)
+    a = linear_feedback_corrections(reference, LOAD, k_e, k_rate, feedforward=k_ff, actions=401)
+    assert not np.isin(a, ACTIONS).all()                          # the finer grid is used
+    A, B, C, _ = signal.tf2ss([d, c], [m, d, c])                  # y_a = G(s) a, G strictly proper
+    phi, gamma, *_ = signal.cont2discrete((A, B, C, np.zeros((1, 1))), h, "zoh")
+    t = h * np.arange(61)
+    plain = el.simulate(reference, LOAD, t)                       # the reference's own response
+    x, held, cost, grid = np.zeros((2, 1)), 0.0, 0.0, np.linspace(-0.03, 0.03, 401)
+    for k in range(60):
+        position = (C @ x).item()
+        rate = (C @ A @ x).item() + (C @ B).item() * held          # left limit: a_{k-1} still held
+        e = reference(t[k], 0) - plain.position[k] - position
+        e_rate = reference(t[k], 1) - plain.velocity[k] - rate
+        if k:
+            cost += abs(e) + abs(e_rate) + (0.5 * abs(a[k - 1]) if k <= 40 else 0.0)
+        if k < 40:
+            law = k_ff * reference(t[k] + h / 2, 2) + k_e * e + k_rate * e_rate
+            assert a[k] == pytest.approx(grid[np.argmin(np.abs(grid - law))], abs=1e-12)
+        held = a[k] if k < 40 else 0.0                             # after T the TCP is at the goal
+        x = phi @ x + gamma * held
+    e, e_rate = (reference(t[60], 0) - plain.position[60] - (C @ x).item(),
+                 reference(t[60], 1) - plain.velocity[60] - (C @ A @ x).item())
+    cost += abs(e) + abs(e_rate)
+    _, returns = training_returns(k_ff, LOAD, (k_e,), (k_rate,), actions=401)
+    assert returns[0] == pytest.approx(-cost, rel=1e-7)
 
 
 @pytest.mark.parametrize("feedforward", [0.0, LOAD.mass / LOAD.stiffness])

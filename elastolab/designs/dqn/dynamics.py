@@ -28,9 +28,31 @@ from ...model.load import ElasticLoad
 from ...model.simulator import ExactSolution
 from ...model.trajectory import Trajectory
 
-__all__ = ["ACTIONS", "CorrectionDynamics", "shared_dynamics"]
+__all__ = ["ACTIONS", "ACTION_LIMIT", "action_grid", "CorrectionDynamics", "shared_dynamics"]
 
-ACTIONS = np.linspace(-0.03, 0.03, 101)
+ACTION_LIMIT = 0.03
+"""The largest correction |a| in m (paper sec. 3.2)."""
+
+
+def action_grid(count: int = 101) -> np.ndarray:
+    """``count`` equally spaced corrections a in m from -ACTION_LIMIT to ACTION_LIMIT.
+
+    ``count`` is odd (a = 0, no correction, is one of them) and >= 3; the paper's grid is
+    101 actions 0.6 mm apart (:data:`ACTIONS`).
+
+    Examples
+    --------
+    >>> grid = action_grid(401)
+    >>> grid.size, round(1e3 * float(grid[1] - grid[0]), 3), float(grid[200])
+    (401, 0.15, 0.0)
+    """
+    count = check.integer_at_least("actions", count, 3)
+    if count % 2 != 1:
+        raise ValueError(f"actions must be an odd integer >= 3 (a = 0 among them); got {count!r}")
+    return np.linspace(-ACTION_LIMIT, ACTION_LIMIT, count)
+
+
+ACTIONS = action_grid(101)
 """The 101 equally spaced position corrections a in m (paper sec. 3.2)."""
 
 

@@ -6,7 +6,8 @@ action, shows what the action space allows without any learning.  With ``feedfor
 the law also reads the third entry of ``dqn_markov``'s observation, y_ref'' at the middle
 of the step: a = k_ff y_ref'' + k_e e + k_rate e', with k_ff = m/c the correction of
 FBC (eq. 11 without damping).  That is what the Markov agent could learn: a law linear
-in its observation.
+in its observation.  ``actions`` rounds a law to a finer (or coarser) grid over the same
++-3 cm instead: what the grid costs, for a study; the agents keep the paper's 101.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
 from ...model.scenario import PAPER
 from ...model.trajectory import Trajectory, rest_to_rest
-from .dynamics import ACTIONS, CorrectionDynamics
+from .dynamics import ACTIONS, CorrectionDynamics, action_grid
 from .smoothing import smooth_corrections
 from .validation import Validator, validation_cases
 from .vector_env import (OBSERVATION_SCALE, REFERENCE_ACCELERATION_SCALE, VectorElasticHandling,
@@ -31,7 +32,7 @@ __all__ = ["linear_feedback_corrections", "linear_feedback_design", "closed_loop
 def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTBED,
                                 gain: float = 1.5, rate_gain: float = 0.03,
                                 control_step: float = 0.01,
-                                feedforward: float = 0.0) -> np.ndarray:
+                                feedforward: float = 0.0, actions: int = 101) -> np.ndarray:
     """Corrections a_k in m of the law a = feedforward y_ref'' + gain e + rate_gain e' on the
     action grid.
 
@@ -50,11 +51,14 @@ def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTB
     feedforward : float
         k_ff, correction per reference acceleration (s^2), >= 0: y_ref'' as the
         ``"markov"`` observation carries it (0: the law sees (e, e') only).
+    actions : int
+        Number of corrections in +-3 cm the law rounds to (default 101, the agents'
+        :data:`~elastolab.designs.dqn.ACTIONS`; see :func:`~.dynamics.action_grid`).
 
     Returns
     -------
     ndarray (K,)
-        One correction per control step, each one of :data:`~elastolab.designs.dqn.ACTIONS`.
+        One correction per control step, each one of the ``actions`` corrections.
 
     Examples
     --------
@@ -67,20 +71,21 @@ def linear_feedback_corrections(reference: Trajectory, load: ElasticLoad = TESTB
     check.non_negative("rate_gain", rate_gain)
     check.non_negative("feedforward", feedforward, "s^2")
     envs = VectorElasticHandling(1, load, control_step=control_step, reference=reference,
-                                 observation="markov")
-    return rollout(_law(gain, rate_gain, feedforward), envs)[0]
+                                 observation="markov", actions=actions)
+    return rollout(_law(gain, rate_gain, feedforward, envs.actions), envs)[0]
 
 
-def _law(gain, rate_gain, feedforward: float):
+def _law(gain, rate_gain, feedforward: float, grid: np.ndarray):
     """The policy obs (N, 3) -> action indices of a = k_ff y_ref'' + k_e e + k_rate e', rounded
-    to the grid (``gain`` and ``rate_gain``: numbers, or one per environment copy)."""
-    spacing = ACTIONS[1] - ACTIONS[0]
+    to the nearest correction of ``grid`` (``gain`` and ``rate_gain``: numbers, or one per
+    environment copy)."""
+    spacing = grid[1] - grid[0]
 
     def policy(obs):
         e, rate = (obs[:, :2] * OBSERVATION_SCALE).T
         drive = obs[:, 2] * REFERENCE_ACCELERATION_SCALE  # y_ref'' in m/s^2
         a = feedforward * drive + gain * e + rate_gain * rate
-        return np.clip(np.rint((a - ACTIONS[0]) / spacing), 0, ACTIONS.size - 1).astype(int)
+        return np.clip(np.rint((a - grid[0]) / spacing), 0, grid.size - 1).astype(int)
 
     return policy
 
@@ -88,7 +93,7 @@ def _law(gain, rate_gain, feedforward: float):
 def linear_feedback_design(reference: Trajectory, load: ElasticLoad = TESTBED,
                            gain: float = 1.5, rate_gain: float = 0.03,
                            control_step: float = 0.01, feedforward: float = 0.0,
-                           **smoothing) -> Trajectory:
+                           actions: int = 101, **smoothing) -> Trajectory:
     """The yardstick's TCP profile: its corrections smoothed as the agents' are.
 
     ``smoothing``: keyword arguments of :func:`~elastolab.designs.dqn.smoothing.smooth_corrections`.
@@ -101,7 +106,7 @@ def linear_feedback_design(reference: Trajectory, load: ElasticLoad = TESTBED,
     0.75
     """
     corrections = linear_feedback_corrections(reference, load, gain, rate_gain, control_step,
-                                              feedforward)
+                                              feedforward, actions)
     return smooth_corrections(reference, corrections, control_step, **smoothing)[0] \
         .renamed("linear feedback")
 
@@ -140,7 +145,8 @@ RATE_GAIN_GRID = (0.0, 0.01, 0.03, 0.06)
 
 def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
                     load: ElasticLoad = TESTBED, smoothing: dict | None = None,
-                    gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID) -> tuple[float, float, float]:
+                    gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID,
+                    actions: int = 101) -> tuple[float, float, float]:
     """The (k_e, k_rate) of the grid that scores best on the held-out validation cases.
 
     Chosen as the agents' delivered networks are (:mod:`.validation`): on motion
@@ -157,7 +163,7 @@ def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
     ((5.0, 0.06), True)
     """
     pairs, residuals, validator = _on_cases(validation_cases(time_fraction, load.mass), feedforward,
-                                            load, smoothing, gains, rate_gains)
+                                            load, smoothing, gains, rate_gains, actions=actions)
     scores = validator.score(residuals)
     best = int(np.argmin(scores))  # the first of equal scores, in grid order
     return float(pairs[best, 0]), float(pairs[best, 1]), float(scores[best])
@@ -165,10 +171,10 @@ def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
 
 def law_residuals(cases, feedforward: float = 0.0, load: ElasticLoad = TESTBED,
                   smoothing: dict | None = None, gains=GAIN_GRID,
-                  rate_gains=RATE_GAIN_GRID,
-                  distance: float = PAPER.distance) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                  rate_gains=RATE_GAIN_GRID, distance: float = PAPER.distance,
+                  actions: int = 101) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Every law of the grid on ``cases`` (:class:`~.validation.Case`), designed with ``load``,
-    on moves of ``distance`` (m).
+    on moves of ``distance`` (m), rounded to ``actions`` corrections in +-3 cm.
 
     Returns (pairs (n, 2) of (k_e, k_rate) in grid order, residuals (cases, n) in
     m/s^2, solid's residual (cases,)), the residuals from
@@ -184,23 +190,25 @@ def law_residuals(cases, feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     1.0
     """
     pairs, residuals, validator = _on_cases(cases, feedforward, load, smoothing, gains, rate_gains,
-                                            distance)
+                                            distance, actions)
     return pairs, residuals, np.array([m.solid for m in validator.maps])
 
 
-def _on_cases(cases, feedforward, load, smoothing, gains, rate_gains, distance=PAPER.distance):
+def _on_cases(cases, feedforward, load, smoothing, gains, rate_gains, distance=PAPER.distance,
+              actions=101):
     """(pairs, residuals (cases, n), the Validator): every pair of the grid is one copy of the
     environment, so one rollout a motion time."""
     check.non_negative("feedforward", feedforward, "s^2")
-    pairs = _gain_pairs(gains, rate_gains)
-    validator = Validator(cases, len(pairs), load, {"observation": "markov"}, smoothing or {},
-                          check.positive("distance", distance, "m"))
-    return pairs, validator.policy_residuals(_law(*pairs.T, feedforward)), validator
+    pairs, grid = _gain_pairs(gains, rate_gains), action_grid(actions)
+    validator = Validator(cases, len(pairs), load, {"observation": "markov", "actions": actions},
+                          smoothing or {}, check.positive("distance", distance, "m"))
+    return pairs, validator.policy_residuals(_law(*pairs.T, feedforward, grid)), validator
 
 
 def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
                      gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID, duration: float = 0.4,
-                     gamma: float = 1.0, starts=None) -> tuple[np.ndarray, np.ndarray]:
+                     gamma: float = 1.0, starts=None,
+                     actions: int = 101) -> tuple[np.ndarray, np.ndarray]:
     """What each law of the grid earns in the agents' training episode.
 
     Parameters
@@ -216,6 +224,8 @@ def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
         Initial (e, e') in (m, m/s); the return is the mean over them (default: from
         rest; training draws them with :meth:`DQNConfig.start_errors
         <elastolab.designs.dqn.config.DQNConfig.start_errors>`).
+    actions : int
+        Number of corrections in +-3 cm the laws round to (default 101, the agents').
 
     Returns
     -------
@@ -230,14 +240,15 @@ def training_returns(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     ([[0.0, 0.06], [5.0, 0.06]], True)
     """
     pairs, law, envs, starts = _training_episodes(feedforward, load, gains, rate_gains, duration,
-                                                  starts)
+                                                  starts, actions)
     returns = episode_return(law, envs, gamma, starts)
     return pairs, returns.reshape(len(pairs), -1).mean(axis=1)
 
 
 def training_terms(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
                    gains=GAIN_GRID, rate_gains=RATE_GAIN_GRID, duration: float = 0.4,
-                   gamma: float = 1.0, starts=None) -> tuple[np.ndarray, np.ndarray]:
+                   gamma: float = 1.0, starts=None,
+                   actions: int = 101) -> tuple[np.ndarray, np.ndarray]:
     """:func:`training_returns` split into the reward's three terms: what each law pays for.
 
     Parameters as :func:`training_returns`.  Returns (pairs (n, 2), terms (n, 3)): the mean
@@ -251,20 +262,20 @@ def training_terms(feedforward: float = 0.0, load: ElasticLoad = TESTBED,
     True
     """
     pairs, law, envs, starts = _training_episodes(feedforward, load, gains, rate_gains, duration,
-                                                  starts)
+                                                  starts, actions)
     terms = episode_terms(law, envs, gamma, starts)
     return pairs, terms.reshape(len(pairs), -1, 3).mean(axis=1)
 
 
-def _training_episodes(feedforward, load, gains, rate_gains, duration, starts):
+def _training_episodes(feedforward, load, gains, rate_gains, duration, starts, actions=101):
     """(pairs, the laws' policy, environments, starts): every law of the grid from every start,
     one environment copy each, laws in grid order and the starts fastest."""
     pairs = _gain_pairs(gains, rate_gains)
     check.non_negative("feedforward", feedforward, "s^2")
     starts = start_states(starts)
     laws = np.repeat(pairs, len(starts), axis=0)
-    envs = VectorElasticHandling(len(laws), load, duration, observation="markov")
-    return pairs, _law(*laws.T, feedforward), envs, np.tile(starts, (len(pairs), 1))
+    envs = VectorElasticHandling(len(laws), load, duration, observation="markov", actions=actions)
+    return pairs, _law(*laws.T, feedforward, envs.actions), envs, np.tile(starts, (len(pairs), 1))
 
 
 def _gain_pairs(gains, rate_gains) -> np.ndarray:

@@ -13,7 +13,7 @@ import numpy as np
 from ... import _validation as check
 from ...model.load import TESTBED, ElasticLoad
 from ...model.trajectory import Trajectory, rest_to_rest
-from .dynamics import ACTIONS, shared_dynamics
+from .dynamics import action_grid, shared_dynamics
 from ...model.scenario import PAPER
 
 __all__ = ["VectorElasticHandling", "OBSERVATIONS", "OBSERVATION_SCALE",
@@ -61,6 +61,9 @@ class VectorElasticHandling:
     units : (float, float), optional
         Units of e (m) and e' (m/s) in the observation (default
         :data:`OBSERVATION_SCALE`).
+    actions : int, optional
+        Number of corrections, equally spaced in +-3 cm (:func:`~.dynamics.action_grid`;
+        default 101, the paper's); :attr:`actions` holds them.
 
     Notes
     -----
@@ -99,7 +102,8 @@ class VectorElasticHandling:
                  distance: float = PAPER.distance, control_step: float = PAPER.control_step,
                  settling_time: float = PAPER.settling_time,
                  reference: Trajectory | None = None, observation: str = "error",
-                 units=tuple(OBSERVATION_SCALE)):
+                 units=tuple(OBSERVATION_SCALE), actions: int = 101):
+        self.actions = action_grid(actions)
         self.num_envs = check.integer_at_least("num_envs", num_envs, 1)
         self.observation = check.choice("observation", observation, OBSERVATIONS)
         if len(units) != 2:
@@ -148,13 +152,13 @@ class VectorElasticHandling:
         return self.state[:, 2].copy()
 
     def step(self, actions) -> tuple[np.ndarray, np.ndarray, bool]:
-        """Apply action indices (num_envs,) in 0..100; returns (obs, reward, done).
+        """Apply action indices (num_envs,) in 0 .. actions - 1; returns (obs, reward, done).
 
         Afterwards :attr:`terms` (num_envs, 3) holds the reward's three terms
         (:data:`REWARD_TERMS`), each >= 0: the reward is minus their sum."""
         if self.k >= self.steps:
             raise ValueError("the episode has ended; call reset() first")
-        a = ACTIONS[np.asarray(actions)]
+        a = self.actions[np.asarray(actions)]
         model, state = self.model, self.state
         state[:, 2] = a
         state[:, :2], error = model.step(self.k, state)
@@ -263,4 +267,4 @@ def _episode(policy, envs: VectorElasticHandling, gamma: float = 1.0,
         actions.append(a)
         total += gamma**k * reward
         terms += gamma**k * envs.terms
-    return ACTIONS[np.stack(actions, axis=1)], total, terms
+    return envs.actions[np.stack(actions, axis=1)], total, terms
