@@ -136,11 +136,15 @@ def closed_loop_eigenvalues(gain: float, rate_gain: float, load: ElasticLoad = T
     return np.linalg.eigvals(loop)
 
 
-GAIN_GRID = (0.0, 0.5, 1.5, 3.0, 5.0, 8.0)
-"""Candidate k_e (m/m) of :func:`validated_gains`."""
+GAIN_GRID = tuple(0.5 * i for i in range(29))
+"""Candidate k_e (m/m) of :func:`validated_gains` and the law studies: 0, 0.5, ..., 14.  The
+stiffer the law, the narrower the band of k_rate that keeps the 10 ms sampled loop stable (at
+k_e = 14 only 0.065 and 0.07 s of the grid); the laws that meet the agents' targets lie between
+about 7.5 and 13."""
 
-RATE_GAIN_GRID = (0.0, 0.01, 0.03, 0.06)
-"""Candidate k_rate (s) of :func:`validated_gains` (0.1 s already makes the sampled loop alternate)."""
+RATE_GAIN_GRID = tuple(round(0.005 * i, 3) for i in range(17))
+"""Candidate k_rate (s) of :func:`validated_gains` and the law studies: 0, 0.005, ..., 0.08 (0.1 s
+already makes the sampled loop alternate)."""
 
 
 def validated_gains(feedforward: float = 0.0, time_fraction: float = 1.0,
