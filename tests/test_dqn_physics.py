@@ -157,11 +157,11 @@ def test_a_finer_grid_holds_its_own_corrections():
 
 
 @pytest.mark.parametrize("method", ["dqn", "dqn_markov"])
-def test_laws_linear_in_the_observation_chosen_on_held_out_cases_nearly_meet_the_targets(method):
-    """validated_gains scores only the validation cases; on the reported grid the chosen law
-    (a tracking feedback, plus FBC's feed-forward for the Markov observation) reduces the
-    training case at least as the target asks and meets its allowance at most motion times,
-    missing by at most 1.5x: the targets are within reach of the action grid."""
+def test_laws_linear_in_the_observation_chosen_on_held_out_cases_meet_the_targets(method):
+    """validated_gains scores only the validation cases; on the reported cases the chosen law
+    (a stiff tracking feedback, plus FBC's feed-forward for the Markov observation), checked with
+    the exact metric, meets its agent's whole target: the training case, every motion time of the
+    fine grid, every target mass.  The targets are within reach of the 101 actions."""
     from elastolab.designs.dqn.config import CONFIGS
     from elastolab.designs.dqn.feedback import validated_gains
     from elastolab.designs.dqn.validation import NOISE_FLOOR
@@ -170,7 +170,7 @@ def test_laws_linear_in_the_observation_chosen_on_held_out_cases_nearly_meet_the
     config, target = CONFIGS[method], TARGETS[method]
     k_ff = LOAD.mass / LOAD.stiffness if method == "dqn_markov" else 0.0
     k_e, k_rate, score = validated_gains(k_ff, config.time_fraction, LOAD, config.smoothing)
-    assert score < 1.0
+    assert score < 1.0 and k_e >= 5.0
     ratios = []
     for t in FINE_TIMES:
         reference = el.rest_to_rest(0.55, t)
@@ -180,7 +180,10 @@ def test_laws_linear_in_the_observation_chosen_on_held_out_cases_nearly_meet_the
         ratios.append(el.residual_acceleration(u, LOAD) / max(config.time_fraction * solid, NOISE_FLOOR))
         if t == 0.4:
             assert el.residual_acceleration(u, LOAD) < (1 - target.training_reduction) * solid
-    assert np.mean(np.array(ratios) < 1.0) >= 0.75 and max(ratios) < 1.5
+            for mass in target.masses:
+                plant = LOAD.with_mass(mass)
+                assert el.residual_acceleration(u, plant) < el.residual_acceleration(reference, plant)
+    assert max(ratios) < 1.0
 
 
 @pytest.mark.parametrize("feedforward", [0.0, LOAD.mass / LOAD.stiffness])

@@ -139,8 +139,10 @@ def closed_loop_eigenvalues(gain: float, rate_gain: float, load: ElasticLoad = T
 GAIN_GRID = tuple(0.5 * i for i in range(29))
 """Candidate k_e (m/m) of :func:`validated_gains` and the law studies: 0, 0.5, ..., 14.  The
 stiffer the law, the narrower the band of k_rate that keeps the 10 ms sampled loop stable (at
-k_e = 14 only 0.065 and 0.07 s of the grid); the laws that meet the agents' targets lie between
-about 7.5 and 13."""
+k_e = 14 only 0.065 and 0.07 s of the grid); the laws that meet the agents' targets (chapter 3)
+lie inside the grid, not on its edge.  A coarser grid misses them: with k_e in (0, 0.5, 1.5, 3,
+5, 8) and k_rate in (0, 0.01, 0.03, 0.06) s, the course's first, no law chosen on validation
+met either target."""
 
 RATE_GAIN_GRID = tuple(round(0.005 * i, 3) for i in range(17))
 """Candidate k_rate (s) of :func:`validated_gains` and the law studies: 0, 0.005, ..., 0.08 (0.1 s
