@@ -283,3 +283,19 @@ def test_law_residuals_of_a_grid_are_the_exact_residuals_of_each_law(distance):
 def test_law_residuals_name_a_bad_distance():
     with pytest.raises(ValueError, match="distance must be a finite number > 0"):
         law_residuals([Case(0.4, 0.281)], distance=0.0)
+
+
+def test_the_law_grid_reaches_the_stiffest_stable_laws():
+    """The law studies' grid ends where the 10 ms sampled loop does: at its largest k_e some k_rate
+    of the grid keeps every closed-loop eigenvalue inside the unit circle, and from the next step
+    on no k_rate in the grid's steps up to 0.1 s does: no law of that spacing that could meet a
+    target lies beyond the grid."""
+    from elastolab.designs.dqn.feedback import GAIN_GRID, RATE_GAIN_GRID
+
+    def stable(k_e, k_rate):
+        return np.abs(closed_loop_eigenvalues(k_e, k_rate)).max() < 1.0
+
+    step = GAIN_GRID[1] - GAIN_GRID[0]
+    assert any(stable(GAIN_GRID[-1], k_rate) for k_rate in RATE_GAIN_GRID)
+    assert not any(stable(k_e, k_rate) for k_e in GAIN_GRID[-1] + step * np.arange(1, 30)
+                   for k_rate in np.arange(0, 21) * (RATE_GAIN_GRID[1] - RATE_GAIN_GRID[0]))
