@@ -103,3 +103,20 @@ def test_the_learning_loop_has_four_boxes_and_four_arrows():
     assert sum(isinstance(p, FancyArrowPatch) for p in ax.patches) == 4
     texts = " ".join(t.get_text() for t in ax.texts)
     assert "agent" in texts and "10 ms" in texts and "reward" in texts
+
+
+def test_law_map_shades_each_law_by_its_cost_above_the_best_and_dots_those_that_meet():
+    pairs = np.array([(k_e, k_rate) for k_e in (0.0, 1.0, 2.0) for k_rate in (0.0, 0.01)])
+    objective = -1.0 - pairs[:, 0] * 0.2 - pairs[:, 1] * 10     # best at (0, 0); (2, 0.01) costs 50 % more
+    meets = pairs[:, 0] >= 1.0
+    figure = figures.law_map({"a": dict(pairs=pairs, objective=objective, meets=meets,
+                                        marks=[((0.0, 0.0), "best")])}, clip=40.0)
+    ax = figure.axes[0]
+    shading = ax.collections[0].get_array().reshape(2, 3)      # rows k_rate, columns k_e
+    expected = np.clip(100 * (-1.0 - objective) / 1.0, 0, 40).reshape(3, 2).T
+    np.testing.assert_allclose(shading, expected)
+    dots = ax.get_lines()[0]
+    np.testing.assert_array_equal(dots.get_xdata(), pairs[meets, 0])
+    np.testing.assert_allclose(dots.get_ydata(), 1e3 * pairs[meets, 1])
+    with pytest.raises(ValueError, match="full grid"):
+        figures.law_map({"a": dict(pairs=pairs[:-1], objective=objective[:-1], meets=meets[:-1], marks=[])})

@@ -16,7 +16,7 @@ from ..designs.dqn.ablation import last_third, last_third_median
 from ..designs.dqn.validation import NOISE_FLOOR
 
 __all__ = ["mdp_loop", "learning_curve", "training_log", "corrections", "buffer_ablation", "generalisation",
-           "table1"]
+           "table1", "law_map"]
 
 
 @style.styled
@@ -235,4 +235,43 @@ def table1(log: dict):
     steps.set_xlabel("t (s)")
     steps.set_ylabel("final correction (mm)")
     steps.set_ylim(-32, 32)
+    return figure
+
+
+@style.styled
+def law_map(panels: dict, clip: float = 50.0):
+    """What a training objective prefers against what a target accepts, over a grid of linear laws.
+
+    ``panels`` maps a title to a dict with ``pairs`` (n, 2) of (k_e, k_rate) on a full grid,
+    ``objective`` (n,) (higher is better), ``meets`` (n,) bool (the law meets the target) and
+    ``marks``, a list of ((k_e, k_rate), label) to draw.  The shading is each law's cost above the
+    best law of its panel in % of the best's (the objective is a negative return), clipped at
+    ``clip``; dots mark the laws that meet.  One panel above the other (legible on a phone).
+    """
+    figure, axes = style.new_figure(5.0, 3.0 * len(panels), nrows=len(panels), sharex=True)
+    axes = np.atleast_1d(axes)
+    markers = ("*", "D", "^", "s")
+    for ax, (title, panel) in zip(axes, panels.items()):
+        pairs = np.asarray(panel["pairs"], dtype=float)
+        gains, rates = np.unique(pairs[:, 0]), np.unique(pairs[:, 1])
+        objective = np.asarray(panel["objective"], dtype=float)
+        if len(gains) * len(rates) != len(pairs):
+            raise ValueError("pairs must cover a full grid of k_e and k_rate")
+        best = objective.max()
+        extra = np.clip(100.0 * (best - objective) / abs(best), 0.0, clip)
+        field = np.full((len(rates), len(gains)), np.nan)
+        field[np.searchsorted(rates, pairs[:, 1]), np.searchsorted(gains, pairs[:, 0])] = extra
+        mesh = ax.pcolormesh(gains, 1e3 * rates, field, shading="nearest", cmap="Greys_r", vmin=0.0, vmax=clip)
+        meets = np.asarray(panel["meets"], dtype=bool)
+        ax.plot(pairs[meets, 0], 1e3 * pairs[meets, 1], "o", ms=2.5, color=style.color("fbc"),
+                label="meets the target")
+        for ((k_e, k_rate), text), marker in zip(panel["marks"], markers):
+            ax.plot([k_e], [1e3 * k_rate], marker, ms=13 if marker == "*" else 10, mfc="white", mec="black",
+                    mew=1.3, ls="none", label=text)
+        ax.set_title(title)
+        ax.set_ylabel("$k_{\\dot e}$ (ms)")
+        ax.grid(False)
+        ax.legend(loc="lower right", fontsize=7, framealpha=0.9)
+    axes[-1].set_xlabel("$k_e$")
+    figure.colorbar(mesh, ax=list(axes), label=f"cost above the best law (%, clipped at {clip:g})", shrink=0.8)
     return figure
