@@ -137,11 +137,13 @@ def closed_loop_eigenvalues(gain: float, rate_gain: float, load: ElasticLoad = T
 
 
 GAIN_GRID = tuple(0.5 * i for i in range(31))
-"""Candidate k_e (m/m) of :func:`validated_gains` and the law studies: 0, 0.5, ..., 15.  The
-stiffer the law, the narrower the band of k_rate that keeps the 10 ms sampled loop stable: at
-k_e = 15 only 0.07 s of the grid, from 15.5 on no k_rate in its steps up to 0.1 s.  A coarser grid misses the
-laws that meet the agents' targets: with k_e in (0, 0.5, 1.5, 3, 5, 8) and k_rate in (0, 0.01,
-0.03, 0.06) s, the course's first, no law chosen on validation met either target (chapter 3)."""
+"""Candidate k_e (m/m) of :func:`validated_gains` and the law studies: 0, 0.5, ..., 15.
+
+The stiffer the law, the narrower the band of k_rate that keeps the 10 ms sampled loop stable:
+at k_e = 15 only 0.07 s of the grid, from 15.5 on no k_rate in its steps up to 0.1 s.  A coarser
+grid misses the laws that meet the agents' targets: with k_e in (0, 0.5, 1.5, 3, 5, 8) and
+k_rate in (0, 0.01, 0.03, 0.06) s, the course's first, no law chosen on validation met either
+target (chapter 3)."""
 
 RATE_GAIN_GRID = tuple(round(0.005 * i, 3) for i in range(17))
 """Candidate k_rate (s) of :func:`validated_gains` and the law studies: 0, 0.005, ..., 0.08 (0.1 s
