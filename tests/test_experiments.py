@@ -87,9 +87,31 @@ def test_comparison_numbers(time_runs, mass_runs, ideal_time, ideal_mass):
     assert numbers["reduction_ideal"]["fbc_damping"] == pytest.approx(1.0, abs=1e-6)
     assert numbers["reduction"]["fbc_damping"] < numbers["reduction_ideal"]["fbc_damping"]
     assert set(numbers["reduction"]) == {"fbc", "fbc_damping"}
+    # the paper: a reduction at every mass but 98 g, as the ideal plant shows for both FBC designs
+    assert all(numbers["masses_reduced_ideal"][m] == [0.15, 0.2, 0.281, 0.35, 0.45] for m in METHODS[:2])
+    assert set(numbers["masses_reduced"]) == {"fbc", "fbc_damping"}
     table = comparison_table(numbers).markdown()
-    assert table.count("\n") == 6 and "| solid | solid | solid |" in table
+    assert table.count("\n") == 8 and "| solid | solid | solid |" in table
+    assert "| every mass but 98 g | " in table and "Markov" not in table
     assert "n/a (not available)" in table  # no Double DQN in these results
+
+
+def test_comparison_puts_both_agents_against_the_paper():
+    """With the Markov agent the table gains its reduction row and its masses row, marked as the course's."""
+    methods = ("fbc_damping", "fbc", "dqn", "solid", "dqn_markov")
+    runs = {(name, ideal): ex.run_experiment(name, runs=1, ideal=ideal, methods=methods)
+            for name in ex.EXPERIMENTS for ideal in (False, True)}
+    numbers = comparison.comparison(runs["time", False], runs["mass", False], runs["time", True],
+                                    runs["mass", True])
+    solid = runs["mass", True].median("solid")
+    for method in ("dqn", "dqn_markov"):   # the masses listed are exactly those where it beats solid
+        beats = [x for x, r, s in zip(runs["mass", True].grid, runs["mass", True].median(method), solid) if r < s]
+        assert numbers["masses_reduced_ideal"][method] == beats and 0.098 not in beats
+    rows = comparison_table(numbers).rows
+    markov = [row for row in rows if "Markov" in row[0]]
+    assert len(markov) == 2 and all(row[1].startswith("not in the paper") for row in markov)
+    assert [r for r in rows if r[0].startswith("... Double DQN, Markov")][0][3] == (
+        f"{100 * numbers['reduction_ideal']['dqn_markov']:.1f} %")
 
 
 def test_failing_default_method_is_left_out_with_its_reason(monkeypatch):

@@ -23,6 +23,7 @@ PAPER_CLAIMS = {
     "reduction_dqn": "about 85 %",
     "damping_gain": "slightly",
     "winner_98g": "solid",
+    "masses_reduced": "every mass but 98 g",
 }
 """What the paper reports (sec. 4.2 and the conclusion), by the key of :func:`comparison`."""
 
@@ -45,7 +46,9 @@ def comparison(time: Results, mass: Results, ideal_time: Results, ideal_mass: Re
         ``motion_times`` how many motion times there are,
         ``winner_98g`` the method with the lowest median at 98 g (testbed),
         ``winner_98g_ideal`` the same on the ideal plant,
-        ``median_98g`` {method: m/s^2} on the testbed.
+        ``median_98g`` {method: m/s^2} on the testbed,
+        ``masses_reduced`` {method: [plant masses in kg]} where its median is below solid's
+        (testbed), ``masses_reduced_ideal`` the same on the ideal plant.
     """
     def reductions(results):
         solid = np.median(results.at("solid", PAPER.duration))
@@ -56,6 +59,12 @@ def comparison(time: Results, mass: Results, ideal_time: Results, ideal_mass: Re
     damped = np.median(time.at("fbc_damping", PAPER.duration))
     median_98 = {m: float(np.median(mass.at(m, _LIGHTEST))) for m in mass.methods}
     median_98_ideal = {m: float(np.median(ideal_mass.at(m, _LIGHTEST))) for m in ideal_mass.methods}
+
+    def reduced(results):
+        solid = results.median("solid")
+        return {m: [float(x) for x, below in zip(results.grid, results.median(m) < solid) if below]
+                for m in results.methods if m != "solid"}
+
     return {
         "reduction": reductions(time),
         "reduction_ideal": reductions(ideal_time),
@@ -66,4 +75,6 @@ def comparison(time: Results, mass: Results, ideal_time: Results, ideal_mass: Re
         "winner_98g": min(median_98, key=median_98.get),
         "winner_98g_ideal": min(median_98_ideal, key=median_98_ideal.get),
         "median_98g": median_98,
+        "masses_reduced": reduced(mass),
+        "masses_reduced_ideal": reduced(ideal_mass),
     }

@@ -32,11 +32,14 @@ from ..model.trajectory import rest_to_rest
 from .metrics import residual_acceleration
 from .testbed import IDEAL, VIRTUAL_TESTBED, Testbed
 
-__all__ = ["PAPER_METHODS", "EXPERIMENTS", "EFFECT_GROUPS", "Results", "available_methods",
+__all__ = ["PAPER_METHODS", "COURSE_METHODS", "EXPERIMENTS", "EFFECT_GROUPS", "Results", "available_methods",
            "run_experiment", "signals", "effect_breakdown"]
 
 PAPER_METHODS = ("fbc_damping", "fbc", "dqn", "solid")
 """The four methods of section 4.2, in the paper's order (panels a-d)."""
+
+COURSE_METHODS = PAPER_METHODS + ("dqn_markov",)
+"""The paper's four and the course's second agent, which also observes y_ref'' (panel e)."""
 
 EXPERIMENTS = ("time", "mass")
 """Fig. 4 varies the motion time, Fig. 5 the plant mass."""

@@ -15,6 +15,8 @@ from . import style
 
 __all__ = ["Table", "comparison_table", "testbed_table", "effort_table", "cycle_time_table"]
 
+_NOT_IN_PAPER = "not in the paper (the course's agent)"
+
 class Table:
     """A header and rows of strings; ``str(table)`` is Markdown, notebooks show HTML.
 
@@ -62,11 +64,19 @@ def comparison_table(numbers: dict) -> Table:
     def pct(values, method):
         return f"{100 * values[method]:.1f} %" if method in values else "n/a (not available)"
 
+    def grams(masses):
+        return ", ".join(f"{1e3 * x:.0f}" for x in masses) + " g" if masses else "none"
+
     rows = [
         ("Reduction vs solid, T = 0.4 s, 281 g: FBC damping", claims["reduction_fbc_damping"],
          pct(red, "fbc_damping"), pct(ideal, "fbc_damping")),
         ("... FBC (damping neglected)", claims["reduction_fbc"], pct(red, "fbc"), pct(ideal, "fbc")),
         ("... Double DQN", claims["reduction_dqn"], pct(red, "dqn"), pct(ideal, "dqn")),
+    ]
+    if "dqn_markov" in red:
+        rows.append(("... Double DQN, Markov state", _NOT_IN_PAPER, pct(red, "dqn_markov"),
+                     pct(ideal, "dqn_markov")))
+    rows += [
         ("FBC damping better than FBC?", claims["damping_gain"],
          f"by {numbers['damping_gain']:.3g} m/s² ({100 * numbers['damping_gain_fraction']:.0f} % "
          f"of FBC's residual); lower median at {numbers['damping_wins']} of "
@@ -75,6 +85,11 @@ def comparison_table(numbers: dict) -> Table:
         ("Best method at 98 g (designs for 281 g)", claims["winner_98g"],
          style.label(numbers["winner_98g"]), style.label(numbers["winner_98g_ideal"])),
     ]
+    reduced, reduced_ideal = numbers.get("masses_reduced", {}), numbers.get("masses_reduced_ideal", {})
+    for method in reduced:
+        rows.append((f"Masses where {style.label(method)} beats solid (medians, designs for 281 g)",
+                     _NOT_IN_PAPER if method == "dqn_markov" else claims["masses_reduced"],
+                     grams(reduced[method]), grams(reduced_ideal.get(method, []))))
     return Table(["statement", "paper (robot)", "elastolab testbed", "elastolab ideal plant"], rows)
 
 
