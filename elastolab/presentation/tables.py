@@ -10,12 +10,14 @@ import html
 
 from ..evaluation.comparison import PAPER_CLAIMS
 from ..evaluation.effort import METHOD_SOURCES, method_lines
+from ..evaluation.experiments import PAPER_METHODS
 from ..evaluation.testbed import EFFECTS
 from . import style
 
 __all__ = ["Table", "comparison_table", "testbed_table", "effort_table", "cycle_time_table"]
 
 _NOT_IN_PAPER = "not in the paper (the course's agent)"
+
 
 class Table:
     """A header and rows of strings; ``str(table)`` is Markdown, notebooks show HTML.
@@ -88,7 +90,7 @@ def comparison_table(numbers: dict) -> Table:
     reduced, reduced_ideal = numbers.get("masses_reduced", {}), numbers.get("masses_reduced_ideal", {})
     for method in reduced:
         rows.append((f"Masses where {style.label(method)} beats solid (medians, designs for 281 g)",
-                     _NOT_IN_PAPER if method == "dqn_markov" else claims["masses_reduced"],
+                     claims["masses_reduced"] if method in PAPER_METHODS else _NOT_IN_PAPER,
                      grams(reduced[method]), grams(reduced_ideal.get(method, []))))
     return Table(["statement", "paper (robot)", "elastolab testbed", "elastolab ideal plant"], rows)
 
